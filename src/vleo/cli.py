@@ -1,0 +1,41 @@
+"""`vleo` command line. Each sub-command lives in `vleo.commands.<name>` and exposes
+`add_parser(subparsers)`; the parser sets `func(args) -> int`."""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import pkgutil
+import sys
+
+from . import __version__, commands
+from .errors import VleoInputError
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="vleo", description=__doc__.split("\n")[0] if __doc__ else None)
+    parser.description = "Low-drag VLEO satellite design: atmosphere, optimisation, meshing, DSMC, lifetime."
+    parser.add_argument("--version", action="version", version=f"vleo {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for info in sorted(pkgutil.iter_modules(commands.__path__), key=lambda m: m.name):
+        module = importlib.import_module(f"{commands.__name__}.{info.name}")
+        if hasattr(module, "add_parser"):
+            module.add_parser(sub)
+    return parser
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return 0
+    try:
+        return int(args.func(args) or 0)
+    except VleoInputError as exc:
+        print(f"vleo {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

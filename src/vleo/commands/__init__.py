@@ -1,0 +1,1 @@
+"""Sub-commands of the `vleo` CLI, one module each (see vleo.cli)."""

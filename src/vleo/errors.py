@@ -1,0 +1,5 @@
+"""Exceptions that carry a message naming the offending value."""
+
+
+class VleoInputError(ValueError):
+    """Bad user input: a value outside its physical or contractual range."""
