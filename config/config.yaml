@@ -1,0 +1,66 @@
+# vleo study configuration: the paper's full grid. Every key is documented in config/README.md and
+# validated against workflow/schemas/config.schema.yaml (defaults are filled from the schema).
+
+atmosphere:
+  source: table            # table: the paper's Table 3 below; msis: NRLMSISE-00 via pymsis (block `msis`)
+  table:
+    altitude_km: 350.0
+    temperature_K: 1056.6
+    velocity_m_s: 7697.1
+    number_density_m3:
+      O: 2.64e+14
+      N2: 4.18e+13
+      He: 4.88e+12
+      N: 4.44e+12
+      O2: 1.09e+12
+      H: 8.53e+10
+      Ar: 8.63e+9
+  msis:
+    altitude_km: 350.0
+    date: "2009-06-21T12:00"
+    latitude_deg: 0.0
+    longitude_deg: 0.0
+    f107: 140.0            # moderate solar activity (ISO 14222)
+    f107a: 140.0
+    ap: 15.0
+
+body:
+  length_m: 0.5
+  volume_m3: 4.0e-3
+  mass_kg: 4.0
+  wall_temperature_K: 300.0
+  tail_angle_deg: 8.0
+  reference_radius: constraint   # constraint: r = sqrt(V/(pi L)); paper: r = 0.05 m (A_ref = 7.9e-3 m^2)
+
+grid:
+  surfaces: [0.95, 0.80, 0.65]     # alpha_T = g for the optimised bodies and the reference
+  shapes: [a, b, c]
+  tails: [0, 25, 50, 75]
+  rings: [1, 2, 3]
+  ring_surfaces: [0.95, 0.80, 0.65, 0.20, 0.00]
+  aoa_deg: [1, 2, 3, 4]
+  aoa_surface: 0.95
+  aoa_bodies: [reference, opt-a-t0, opt-a-t25, opt-c-t0, opt-c-t25]
+
+optimise:
+  n_sections: 40
+  objective: paper                 # paper: the paper's 2D drag function D; body: true 3D Sentman drag
+  gas_model: mixture               # mixture: B summed over the seven species; single: one gas of M = 0.0174
+
+mesh:
+  n_around: 192                    # facets around the axis (revolved bodies, rings, cylinders)
+  n_along: 2                       # subdivisions per profile section along x
+
+dsmc:
+  seed: 20240601
+  batches: 32
+  particles:
+    reference: 2000000
+    optimised: 2000000
+    ring: 2000000
+    aoa: 2000000
+  field: [reference, opt-a-t0-s0.95, opt-a-t25-s0.95, ring2]   # bodies that also get density/velocity maps
+  field_cells: [160, 64]
+
+lifetime:
+  altitude_km: 350.0

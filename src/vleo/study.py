@@ -1,0 +1,85 @@
+"""The study grid: which bodies are simulated at which surface and angle of attack.
+
+Snakemake's rules and the aggregation both enumerate cases from here, so the grid is defined once.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+from .atmosphere import Atmosphere
+
+BASELINE = ("reference", 0.95, 0.95, 0.0)  # dlifetime is against the reference at alpha_T = g = 0.95, aoa 0
+BODY_RE = re.compile(r"^(reference|ring[123]|opt-[abc]-t(0|25|50|75)-s[01]\.\d\d)$")
+
+
+def fmt_surface(v: float) -> str:
+    return f"{float(v):.2f}"
+
+
+def fmt_aoa(v: float) -> str:
+    return f"{float(v):g}"
+
+
+def optimised_body(shape: str, tail: int, surface: float) -> str:
+    return f"opt-{shape}-t{int(tail)}-s{fmt_surface(surface)}"
+
+
+def parse_body(body: str) -> dict:
+    """Split a body id into its kind and parameters (`opt-a-t25-s0.95`, `ring2`, `reference`)."""
+    if not BODY_RE.match(body):
+        raise ValueError(f"not a body id: {body!r}")
+    if body == "reference":
+        return {"body": "reference", "shape": "", "tail_pct": 0, "ring": "", "design_surface": None}
+    if body.startswith("ring"):
+        return {"body": body, "shape": "", "tail_pct": 0, "ring": int(body[4]), "design_surface": None}
+    _, shape, tail, surf = body.split("-")
+    return {"body": "optimised", "shape": shape, "tail_pct": int(tail[1:]), "ring": "",
+            "design_surface": float(surf[1:])}
+
+
+@dataclass(frozen=True)
+class Case:
+    body: str
+    alpha_t: float
+    g: float
+    aoa_deg: float
+    group: str  # reference | optimised | ring | aoa: selects the particle budget
+
+    @property
+    def stem(self) -> str:
+        return f"at{fmt_surface(self.alpha_t)}_g{fmt_surface(self.g)}_aoa{fmt_aoa(self.aoa_deg)}"
+
+    @property
+    def case_id(self) -> str:
+        return f"{self.body}_{self.stem}"
+
+
+def study_cases(grid: dict) -> list[Case]:
+    """Every case of the grid (config key `grid`), the baseline first, without duplicates."""
+    cases = [Case(BASELINE[0], BASELINE[1], BASELINE[2], BASELINE[3], "reference")]
+    cases += [Case("reference", s, s, 0.0, "reference") for s in grid["surfaces"]]
+    cases += [Case(optimised_body(shape, tail, s), s, s, 0.0, "optimised")
+              for s in grid["surfaces"] for shape in grid["shapes"] for tail in grid["tails"]]
+    cases += [Case(f"ring{k}", s, s, 0.0, "ring") for k in grid["rings"] for s in grid["ring_surfaces"]]
+    s = grid["aoa_surface"]
+    for b in grid["aoa_bodies"]:
+        body = b if (b == "reference" or b.startswith("ring")) else f"{b}-s{fmt_surface(s)}"
+        cases += [Case(body, s, s, float(a), "aoa") for a in grid["aoa_deg"]]
+    seen, unique = set(), []
+    for c in cases:
+        key = (c.body, fmt_surface(c.alpha_t), fmt_surface(c.g), fmt_aoa(c.aoa_deg))
+        if key not in seen:
+            seen.add(key)
+            unique.append(c)
+    return unique
+
+
+def atmosphere_from_config(atm_cfg: dict) -> Atmosphere:
+    """The free stream selected by the config block `atmosphere`."""
+    if atm_cfg.get("source", "table") == "msis":
+        m = atm_cfg["msis"]
+        return Atmosphere.from_msis(m["altitude_km"], m["date"], m["latitude_deg"], m["longitude_deg"],
+                                    m["f107"], m["f107a"], m["ap"])
+    return Atmosphere.from_table(atm_cfg["table"])
