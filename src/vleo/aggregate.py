@@ -1,0 +1,171 @@
+"""Per-case records -> the canonical results table and the paper's tables (ours beside the paper's)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from . import paper
+from .lifetime import ballistic_coefficient, lifetime_days
+from .study import BASELINE, fmt_surface, parse_body
+
+# DESIGN.md contract 1, in this order; extra columns follow.
+CONTRACT_COLUMNS = ["case", "body", "shape", "tail_pct", "ring", "alpha_t", "g", "aoa_deg", "a_ref_m2", "cd",
+                    "cd_stderr", "drag_N", "drag_stderr_N", "lift_N", "beta_kg_m2", "lifetime_d", "dlifetime_pct",
+                    "volume_m3", "length_m", "n_particles", "wall_s"]
+EXTRA_COLUMNS = ["body_id", "design_surface", "lift_stderr_N", "cda_m2", "cda_stderr_m2", "beta_stderr_kg_m2",
+                 "lifetime_stderr_d", "dlifetime_stderr_pct", "knudsen"]
+
+
+def case_record(case_id: str, body_id: str, dsmc: dict, mesh_meta: dict, mass_kg: float, altitude_km: float) -> dict:
+    """One row of all_cases.csv (without dlifetime, which needs the baseline)."""
+    parts = parse_body(body_id)
+    cd, cd_err, a_ref = float(dsmc["cd"]), float(dsmc["cd_stderr"]), float(dsmc["a_ref_m2"])
+    beta = float(ballistic_coefficient(mass_kg, cd, a_ref))
+    rel = cd_err / cd
+    t_l = float(lifetime_days(beta, altitude_km))
+    return {
+        "case": case_id, "body": parts["body"], "shape": parts["shape"], "tail_pct": parts["tail_pct"],
+        "ring": parts["ring"], "alpha_t": float(dsmc["alpha_t"]), "g": float(dsmc["g"]),
+        "aoa_deg": float(dsmc["aoa_deg"]), "a_ref_m2": a_ref, "cd": cd, "cd_stderr": cd_err,
+        "drag_N": float(dsmc["drag_N"]), "drag_stderr_N": float(dsmc["drag_stderr_N"]),
+        "lift_N": float(dsmc["lift_N"]), "beta_kg_m2": beta, "lifetime_d": t_l, "dlifetime_pct": np.nan,
+        "volume_m3": float(mesh_meta["volume_m3"]), "length_m": float(mesh_meta["length_m"]),
+        "n_particles": int(dsmc["n_particles"]), "wall_s": float(dsmc["wall_s"]),
+        "body_id": body_id, "design_surface": parts["design_surface"],
+        "lift_stderr_N": float(dsmc.get("lift_stderr_N", np.nan)), "cda_m2": cd * a_ref, "cda_stderr_m2": cd_err * a_ref,
+        "beta_stderr_kg_m2": beta * rel, "lifetime_stderr_d": t_l * rel, "dlifetime_stderr_pct": np.nan,
+        "knudsen": float(dsmc.get("knudsen", np.nan)),
+    }
+
+
+def _is_baseline(df: pd.DataFrame) -> pd.Series:
+    return ((df["body_id"] == BASELINE[0]) & np.isclose(df["alpha_t"], BASELINE[1])
+            & np.isclose(df["g"], BASELINE[2]) & np.isclose(df["aoa_deg"], BASELINE[3]))
+
+
+def all_cases_table(records: list[dict]) -> pd.DataFrame:
+    """The canonical table; dlifetime_pct against the reference at alpha_T = g = 0.95, aoa 0."""
+    df = pd.DataFrame.from_records(records, columns=CONTRACT_COLUMNS + EXTRA_COLUMNS)
+    base = df[_is_baseline(df)]
+    if len(base) != 1:
+        raise ValueError("all_cases needs exactly one baseline case (reference, alpha_T = g = 0.95, aoa 0)")
+    t0, e0 = float(base["lifetime_d"].iloc[0]), float(base["lifetime_stderr_d"].iloc[0])
+    ratio = df["lifetime_d"] / t0
+    df["dlifetime_pct"] = 100.0 * (ratio - 1.0)
+    df["dlifetime_stderr_pct"] = 100.0 * ratio * np.hypot(df["lifetime_stderr_d"] / df["lifetime_d"], e0 / t0)
+    df.loc[_is_baseline(df), "dlifetime_stderr_pct"] = 0.0
+    return df
+
+
+def _at(df, body_id=None, surface=None, aoa=0.0, **eq):
+    m = np.isclose(df["aoa_deg"], aoa)
+    if body_id is not None:
+        m &= df["body_id"] == body_id
+    if surface is not None:
+        m &= np.isclose(df["alpha_t"], surface) & np.isclose(df["g"], surface)
+    for k, v in eq.items():
+        m &= df[k] == v
+    return df[m]
+
+
+def _pm(value, err, fmt=".3g"):
+    return f"{value:{fmt}} ± {err:.2g}"
+
+
+def baseline_lifetime(df) -> float:
+    return float(df[_is_baseline(df)]["lifetime_d"].iloc[0])
+
+
+def table6_reference(df) -> pd.DataFrame:
+    rows = []
+    for s, ref in paper.TABLE6_REFERENCE.items():
+        r = _at(df, "reference", s)
+        if r.empty:
+            continue
+        r = r.iloc[0]
+        rows.append({"alpha_t=g": fmt_surface(s), "a_ref_m2": r.a_ref_m2, "paper_a_ref_m2": ref["a_ref_m2"],
+                     "cd": r.cd, "cd_stderr": r.cd_stderr, "paper_cd": ref["cd"],
+                     "cda_m2": r.cda_m2, "paper_cda_m2": ref["cd"] * ref["a_ref_m2"],
+                     "cda_diff_pct": 100 * (r.cda_m2 / (ref["cd"] * ref["a_ref_m2"]) - 1),
+                     "drag_N": r.drag_N, "paper_drag_N": ref.get("drag_N", np.nan),
+                     "beta_kg_m2": r.beta_kg_m2, "paper_beta_kg_m2": ref["beta_kg_m2"],
+                     "lifetime_d": r.lifetime_d, "paper_lifetime_d": ref["lifetime_d"],
+                     "dlifetime_pct": r.dlifetime_pct, "dlifetime_stderr_pct": r.dlifetime_stderr_pct,
+                     "paper_dlifetime_pct": ref["dlifetime_pct"]})
+    return pd.DataFrame(rows)
+
+
+def best_design(df, surface: float, tail: int):
+    """Our longest-lived optimised body at one surface and tail (None if the grid lacks it)."""
+    cands = _at(df, surface=surface, body="optimised", tail_pct=tail)
+    cands = cands[cands["design_surface"].round(2) == round(surface, 2)]
+    return None if cands.empty else cands.loc[cands["lifetime_d"].idxmax()]
+
+
+def table_best(df, tail: int) -> pd.DataFrame:
+    """Table 7 (tail 0) or Table 8 (tail 25): best optimised body per surface, and ours for the paper's shape."""
+    ref_table = paper.TABLE7_BEST_NO_TAIL if tail == 0 else paper.TABLE8_BEST_TAIL25
+    t0 = baseline_lifetime(df)
+    rows = []
+    for s, ref in ref_table.items():
+        best = best_design(df, s, tail)
+        if best is None:
+            continue
+        same = _at(df, f"opt-{ref['shape']}-t{tail}-s{fmt_surface(s)}", s)
+        same = same.iloc[0] if not same.empty else best
+        rows.append({"alpha_t=g": fmt_surface(s), "best_shape": best["shape"], "paper_shape": ref["shape"],
+                     "a_ref_m2": best.a_ref_m2, "paper_a_ref_m2": ref["a_ref_m2"],
+                     "cd": best.cd, "cd_stderr": best.cd_stderr, "paper_cd": ref["cd"],
+                     "beta_kg_m2": best.beta_kg_m2, "paper_beta_kg_m2": ref["beta_kg_m2"],
+                     "dlifetime_pct": best.dlifetime_pct, "dlifetime_stderr_pct": best.dlifetime_stderr_pct,
+                     "paper_dlifetime_pct": ref["dlifetime_pct"],
+                     "dlifetime_d": best.lifetime_d - t0, "paper_dlifetime_d": ref["dlifetime_d"],
+                     "paper_shape_dlifetime_pct": same.dlifetime_pct})
+    return pd.DataFrame(rows)
+
+
+def table9_ring(df, ring: str = "ring2") -> pd.DataFrame:
+    t0 = baseline_lifetime(df)
+    rows = []
+    for s, ref in paper.TABLE9_RING2.items():
+        r = _at(df, ring, s)
+        if r.empty:
+            continue
+        r = r.iloc[0]
+        rows.append({"alpha_t=g": fmt_surface(s), "a_ref_m2": r.a_ref_m2, "paper_a_ref_m2": ref["a_ref_m2"],
+                     "cd": r.cd, "cd_stderr": r.cd_stderr, "paper_cd": ref["cd"],
+                     "beta_kg_m2": r.beta_kg_m2, "paper_beta_kg_m2": ref["beta_kg_m2"],
+                     "dlifetime_pct": r.dlifetime_pct, "dlifetime_stderr_pct": r.dlifetime_stderr_pct,
+                     "paper_dlifetime_pct": ref["dlifetime_pct"],
+                     "dlifetime_d": r.lifetime_d - t0, "paper_dlifetime_d": ref["dlifetime_d"]})
+    return pd.DataFrame(rows)
+
+
+def aoa_table(df, surface: float) -> pd.DataFrame:
+    """Drag, lift and lifetime change against the same body at chi = 0, per body and angle."""
+    rows = []
+    at_s = df[np.isclose(df["alpha_t"], surface) & np.isclose(df["g"], surface)]
+    for body_id in at_s[at_s["aoa_deg"] > 0]["body_id"].unique():
+        zero = _at(at_s, body_id, aoa=0.0)
+        if zero.empty:
+            continue
+        z = zero.iloc[0]
+        for _, r in at_s[at_s["body_id"] == body_id].sort_values("aoa_deg").iterrows():
+            change = 100 * (r.lifetime_d / z.lifetime_d - 1)
+            err = 100 * (r.lifetime_d / z.lifetime_d) * np.hypot(r.drag_stderr_N / r.drag_N, z.drag_stderr_N / z.drag_N)
+            rows.append({"body_id": body_id, "aoa_deg": r.aoa_deg, "drag_N": r.drag_N, "drag_stderr_N": r.drag_stderr_N,
+                         "lift_N": r.lift_N, "lift_stderr_N": r.lift_stderr_N, "lifetime_d": r.lifetime_d,
+                         "dlifetime_vs_aligned_pct": change if r.aoa_deg > 0 else 0.0,
+                         "dlifetime_vs_aligned_stderr_pct": err if r.aoa_deg > 0 else 0.0,
+                         "dlifetime_vs_reference_pct": r.dlifetime_pct})
+    return pd.DataFrame(rows)
+
+
+def grid_table(df) -> pd.DataFrame:
+    """All optimised designs at their own surface, aoa 0."""
+    opt = df[(df["body"] == "optimised") & np.isclose(df["aoa_deg"], 0.0)
+             & np.isclose(df["alpha_t"], df["design_surface"])]
+    cols = ["alpha_t", "shape", "tail_pct", "a_ref_m2", "cd", "cd_stderr", "cda_m2", "beta_kg_m2", "lifetime_d",
+            "dlifetime_pct", "dlifetime_stderr_pct"]
+    return opt.sort_values(["alpha_t", "shape", "tail_pct"], ascending=[False, True, True])[cols].reset_index(drop=True)

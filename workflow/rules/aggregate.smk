@@ -1,0 +1,39 @@
+def _records(wildcards):
+    return [f"{RESULTS}/lifetime/{c.body}/{c.stem}.json" for c in CASES]
+
+
+TABLES = {
+    "table6": "table6_reference",
+    "table7": "table7_best_no_tail",
+    "table8": "table8_best_tail25",
+    "table9": "table9_ring2",
+    "aoa": "angle_of_attack",
+    "grid": "optimised_grid",
+}
+
+
+rule aggregate_tables:
+    """Canonical results table and the paper's Tables 6-9, angle of attack and the full grid."""
+    input:
+        records=_records,
+    params:
+        aoa_surface=config["grid"]["aoa_surface"],
+    output:
+        all_cases=report(
+            f"{RESULTS}/tables/all_cases.csv",
+            caption="../report/all_cases.rst",
+            category="Tables",
+            labels={"table": "all cases"},
+        ),
+        **{
+            f"{key}_{ext}": f"{RESULTS}/tables/{name}.{ext}"
+            for key, name in TABLES.items()
+            for ext in ("csv", "md")
+        },
+    log:
+        f"{RESULTS}/logs/aggregate_tables.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/aggregate_tables.tsv"
+    threads: 1
+    script:
+        "../scripts/aggregate_tables.py"

@@ -1,0 +1,74 @@
+def _particles(wildcards):
+    """Particle budget of the case's group (config dsmc.particles)."""
+    p = config["dsmc"]["particles"]
+    if float(wildcards.aoa) != 0.0:
+        return p["aoa"]
+    if wildcards.body == "reference":
+        return p["reference"]
+    if wildcards.body.startswith("ring"):
+        return p["ring"]
+    return p["optimised"]
+
+
+rule dsmc:
+    """Collisionless DSMC of one body at one surface (alpha_T, g) and angle of attack."""
+    input:
+        mesh=f"{RESULTS}/meshes/{{body}}.stl",
+        meta=f"{RESULTS}/meshes/{{body}}.json",
+        atmosphere=f"{RESULTS}/atmosphere.json",
+    params:
+        particles=_particles,
+        seed=config["dsmc"]["seed"],
+        batches=config["dsmc"]["batches"],
+        wall_temperature_K=config["body"]["wall_temperature_K"],
+    output:
+        json=f"{RESULTS}/dsmc/{{body}}/at{{alpha}}_g{{g}}_aoa{{aoa}}.json",
+        fdx=f"{RESULTS}/dsmc/{{body}}/at{{alpha}}_g{{g}}_aoa{{aoa}}_fdx.csv",
+    log:
+        f"{RESULTS}/logs/dsmc/{{body}}/at{{alpha}}_g{{g}}_aoa{{aoa}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/dsmc/{{body}}/at{{alpha}}_g{{g}}_aoa{{aoa}}.tsv"
+    threads: 2
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    script:
+        "../scripts/dsmc_case.py"
+
+
+rule dsmc_field:
+    """Number density and mean velocity around a body (the paper's flow-field maps), PNG + VTK."""
+    input:
+        mesh=f"{RESULTS}/meshes/{{body}}.stl",
+        meta=f"{RESULTS}/meshes/{{body}}.json",
+        atmosphere=f"{RESULTS}/atmosphere.json",
+    params:
+        particles=config["dsmc"]["particles"]["reference"],
+        seed=config["dsmc"]["seed"],
+        batches=config["dsmc"]["batches"],
+        cells=config["dsmc"]["field_cells"],
+        wall_temperature_K=config["body"]["wall_temperature_K"],
+    output:
+        vtk=f"{RESULTS}/fields/{{body}}/at{{alpha}}_g{{g}}_aoa{{aoa}}.vtk",
+        density=report(
+            f"{RESULTS}/fields/{{body}}/at{{alpha}}_g{{g}}_aoa{{aoa}}_density.png",
+            caption="../report/field.rst",
+            category="Flow fields",
+            labels={"body": "{body}", "alpha_T": "{alpha}", "g": "{g}", "aoa": "{aoa}", "map": "density"},
+        ),
+        velocity=report(
+            f"{RESULTS}/fields/{{body}}/at{{alpha}}_g{{g}}_aoa{{aoa}}_velocity.png",
+            caption="../report/field.rst",
+            category="Flow fields",
+            labels={"body": "{body}", "alpha_T": "{alpha}", "g": "{g}", "aoa": "{aoa}", "map": "velocity"},
+        ),
+    log:
+        f"{RESULTS}/logs/dsmc_field/{{body}}/at{{alpha}}_g{{g}}_aoa{{aoa}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/dsmc_field/{{body}}/at{{alpha}}_g{{g}}_aoa{{aoa}}.tsv"
+    threads: 2
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    script:
+        "../scripts/dsmc_field.py"

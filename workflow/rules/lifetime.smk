@@ -1,0 +1,17 @@
+rule lifetime:
+    """Ballistic coefficient (Eq. 3) and orbital lifetime (Eq. 4) of one DSMC case."""
+    input:
+        dsmc=rules.dsmc.output.json,
+        meta=f"{RESULTS}/meshes/{{body}}.json",
+    params:
+        mass_kg=config["body"]["mass_kg"],
+        altitude_km=config["lifetime"]["altitude_km"],
+    output:
+        json=f"{RESULTS}/lifetime/{{body}}/at{{alpha}}_g{{g}}_aoa{{aoa}}.json",
+    log:
+        f"{RESULTS}/logs/lifetime/{{body}}/at{{alpha}}_g{{g}}_aoa{{aoa}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/lifetime/{{body}}/at{{alpha}}_g{{g}}_aoa{{aoa}}.tsv"
+    threads: 1
+    script:
+        "../scripts/lifetime_case.py"

@@ -1,0 +1,72 @@
+MESH_PARAMS = dict(n_around=config["mesh"]["n_around"], n_along=config["mesh"]["n_along"])
+
+
+def _mesh_outputs(stem):
+    return dict(
+        stl=f"{RESULTS}/meshes/{stem}.stl",
+        json=f"{RESULTS}/meshes/{stem}.json",
+        png=report(
+            f"{RESULTS}/meshes/{stem}.png",
+            caption="../report/body.rst",
+            category="3D bodies",
+            labels={"body": stem},
+        ),
+    )
+
+
+rule mesh_optimised:
+    """3D body (a) revolved, (b) square extrusion, (c) extrusion ∩ cylinder from an optimised profile."""
+    input:
+        profile=rules.optimise_profile.output.csv,
+        meta=rules.optimise_profile.output.json,
+    params:
+        mesh=MESH_PARAMS,
+    output:
+        **_mesh_outputs("opt-{shape}-t{tail}-s{design}"),
+    log:
+        f"{RESULTS}/logs/mesh/opt-{{shape}}-t{{tail}}-s{{design}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/mesh/opt-{{shape}}-t{{tail}}-s{{design}}.tsv"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
+    script:
+        "../scripts/mesh_body.py"
+
+
+rule mesh_reference:
+    """The cylindrical reference body (GOCE-like, L = 0.5 m, V = 4 dm^3)."""
+    params:
+        mesh=MESH_PARAMS,
+        length_m=config["body"]["length_m"],
+        volume_m3=config["body"]["volume_m3"],
+        reference_radius=config["body"]["reference_radius"],
+    output:
+        **_mesh_outputs("reference"),
+    log:
+        f"{RESULTS}/logs/mesh/reference.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/mesh/reference.tsv"
+    threads: 1
+    script:
+        "../scripts/mesh_body.py"
+
+
+rule mesh_ring:
+    """Ring bodies (1), (2), (3) for specular surfaces, solved for L and V."""
+    params:
+        mesh=MESH_PARAMS,
+        length_m=config["body"]["length_m"],
+        volume_m3=config["body"]["volume_m3"],
+    output:
+        **_mesh_outputs("ring{ring}"),
+    wildcard_constraints:
+        ring=r"[123]",
+    log:
+        f"{RESULTS}/logs/mesh/ring{{ring}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/mesh/ring{{ring}}.tsv"
+    threads: 1
+    script:
+        "../scripts/mesh_body.py"
