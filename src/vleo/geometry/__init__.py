@@ -1,0 +1,13 @@
+"""3D bodies for the DSMC: reference cylinder, profile shapes (a)(b)(c), rings (1)(2)(3), mesh facts and
+renderings."""
+
+from .bodies import (LENGTH_M, PAPER_REFERENCE_RADIUS_M, VOLUME_M3, MeshResolution, body_from_profile,
+                     equal_area_scale, extrude_cylinder, extrude_square, reference_cylinder, revolve_profile)
+from .profile import (SHAPES, profile_a_ref, profile_volume, read_profile_csv, synthetic_profile,
+                      validate_profile)
+
+__all__ = [
+    "LENGTH_M", "VOLUME_M3", "PAPER_REFERENCE_RADIUS_M", "SHAPES", "MeshResolution", "body_from_profile",
+    "equal_area_scale", "extrude_cylinder", "extrude_square", "reference_cylinder", "revolve_profile",
+    "profile_a_ref", "profile_volume", "read_profile_csv", "synthetic_profile", "validate_profile",
+]

@@ -1,0 +1,71 @@
+"""Facts about a body mesh (area, volume, projected frontal area, length, topology) and writing it
+(binary STL in metres + JSON sidecar) atomically."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import manifold3d as m3d
+import numpy as np
+import trimesh
+
+from ..errors import VleoInputError
+from ..io import atomic_path, write_json
+
+
+def projected_area(mesh: trimesh.Trimesh) -> float:
+    """Area (m^2) of the body's shadow on the y-z plane (flow along +x): the exact union of the projected
+    triangles, computed by manifold3d's projection with the positive fill rule (holes, e.g. a ring's
+    bore, stay open)."""
+    v = np.asarray(mesh.vertices, dtype=float)[:, [1, 2, 0]]  # (x, y, z) -> (y, z, x): x becomes z
+    man = m3d.Manifold(m3d.Mesh(vert_properties=v.astype(np.float32), tri_verts=mesh.faces.astype(np.uint32)))
+    if man.status() != m3d.Error.NoError:
+        raise VleoInputError(f"mesh is not a valid solid for projection: {man.status()}")
+    shadow = m3d.CrossSection(man.project().to_polygons(), m3d.FillRule.Positive)
+    return float(shadow.area())
+
+
+def genus(mesh: trimesh.Trimesh) -> int:
+    """Genus of a closed orientable surface from its Euler characteristic chi = 2 - 2 genus."""
+    return int(round((2 - mesh.euler_number) / 2))
+
+
+def mesh_info(mesh: trimesh.Trimesh, **extra) -> dict:
+    """The sidecar facts: area_m2, volume_m3, a_ref_m2 (projected on y-z), length_m (x extent), x_min_m,
+    n_faces, n_vertices, watertight, winding_consistent, genus, min_face_area_m2, plus `extra`."""
+    bounds = np.asarray(mesh.bounds, dtype=float)
+    info = {
+        "area_m2": float(mesh.area),
+        "volume_m3": float(mesh.volume),
+        "a_ref_m2": projected_area(mesh),
+        "length_m": float(bounds[1, 0] - bounds[0, 0]),
+        "x_min_m": float(bounds[0, 0]),
+        "y_extent_m": float(bounds[1, 1] - bounds[0, 1]),
+        "z_extent_m": float(bounds[1, 2] - bounds[0, 2]),
+        "n_faces": int(len(mesh.faces)),
+        "n_vertices": int(len(mesh.vertices)),
+        "watertight": bool(mesh.is_watertight),
+        "winding_consistent": bool(mesh.is_winding_consistent),
+        "genus": genus(mesh),
+        "min_face_area_m2": float(mesh.area_faces.min()),
+    }
+    info.update(extra)
+    return info
+
+
+def sidecar_path(stl_path) -> Path:
+    return Path(stl_path).with_suffix(".json")
+
+
+def write_body(mesh: trimesh.Trimesh, stl_path, info: dict | None = None) -> dict:
+    """Write `mesh` as binary STL (metres) and its facts as JSON beside it (same stem, .json).
+    Refuses meshes that are not closed and outward-oriented, so no DSMC ever flies a leaky body."""
+    if not (mesh.is_watertight and mesh.is_winding_consistent and mesh.volume > 0):
+        raise VleoInputError(f"refusing to write {stl_path}: mesh is not watertight and outward-oriented")
+    info = dict(info) if info is not None else mesh_info(mesh)
+    stl_path = Path(stl_path)
+    info["stl"] = stl_path.name
+    with atomic_path(stl_path) as tmp:
+        tmp.write_bytes(trimesh.exchange.stl.export_stl(mesh))
+    write_json(sidecar_path(stl_path), info)
+    return info

@@ -1,0 +1,153 @@
+"""2D satellite profiles (x, f): validation, file I/O, the paper's volume formulas (exact integrals)
+and a synthetic convex-plus-tail profile for tests and demos.
+
+A profile is a polyline from the nose x = 0 to the end x = L with half-heights f >= 0; the nose face is
+the vertical segment (0, 0)-(0, f_0), the back face (L, 0)-(L, f_end). f is the radius for shape (a).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from scipy.optimize import brentq
+
+from ..errors import VleoInputError
+
+SHAPES = ("a", "b", "c")
+TAIL_ANGLE_DEG = 8.0  # the paper's fixed tail angle (Section 3.1)
+_GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(24)
+
+
+def validate_profile(x, f) -> tuple[np.ndarray, np.ndarray]:
+    """Return (x, f) as float arrays or raise VleoInputError naming what makes the profile unmeshable.
+
+    Meshable: >= 2 finite nodes, x strictly increasing from 0 (so the outline cannot fold back and
+    self-intersect), f >= 0 with f > 0 at every interior node (a zero radius would pinch the solid into a
+    non-manifold point) and max f > 0. The nose and end nodes may be 0 (pointed nose or tail)."""
+    x = np.asarray(x, dtype=float).ravel()
+    f = np.asarray(f, dtype=float).ravel()
+    if x.shape != f.shape:
+        raise VleoInputError(f"profile x and f differ in length ({x.size} vs {f.size})")
+    if x.size < 2:
+        raise VleoInputError(f"profile needs at least 2 nodes, got {x.size}")
+    bad = ~(np.isfinite(x) & np.isfinite(f))
+    if bad.any():
+        i = int(np.argmax(bad))
+        raise VleoInputError(f"profile node {i} is not finite: x={x[i]!r}, f={f[i]!r}")
+    if abs(x[0]) > 1e-12:
+        raise VleoInputError(f"profile must start at the nose x = 0, got x[0] = {x[0]!r}")
+    dx = np.diff(x)
+    if (dx <= 0).any():
+        i = int(np.argmax(dx <= 0))
+        raise VleoInputError(
+            f"profile x must increase strictly (self-intersecting outline): x[{i}] = {x[i]!r}, "
+            f"x[{i + 1}] = {x[i + 1]!r}")
+    if (f < 0).any():
+        i = int(np.argmax(f < 0))
+        raise VleoInputError(f"profile half-height must be >= 0 (crosses the axis): f[{i}] = {f[i]!r}")
+    interior = f[1:-1]
+    if (interior <= 0).any():
+        i = int(np.argmax(interior <= 0)) + 1
+        raise VleoInputError(f"profile has zero radius at interior node {i} (x = {x[i]!r} m): cannot mesh")
+    if f.max() <= 0:
+        raise VleoInputError("profile has zero radius everywhere: cannot mesh")
+    return x, f
+
+
+def read_profile_csv(path) -> tuple[np.ndarray, np.ndarray, dict]:
+    """Read a profile CSV (header `x_m,f_m`) and its JSON sidecar (same stem, if present)."""
+    path = Path(path)
+    if not path.is_file():
+        raise VleoInputError(f"profile file not found: {path}")
+    header = path.read_text().splitlines()[0].strip().replace(" ", "") if path.stat().st_size else ""
+    if header != "x_m,f_m":
+        raise VleoInputError(f"profile {path} must have the header 'x_m,f_m', got {header!r}")
+    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    if data.shape[1] != 2:
+        raise VleoInputError(f"profile {path} must have 2 columns, got {data.shape[1]}")
+    meta = {}
+    side = path.with_suffix(".json")
+    if side.is_file():
+        import json
+
+        meta = json.loads(side.read_text())
+    x, f = validate_profile(data[:, 0], data[:, 1])
+    return x, f, meta
+
+
+def _segment_quadrature(x, f):
+    """Gauss-Legendre nodes/weights on every linear segment: integrates smooth functions of f exactly
+    enough (24 points per segment) for the arcsin terms of shape (c)."""
+    a, b = x[:-1, None], x[1:, None]
+    t = 0.5 * (_GAUSS_X[None, :] + 1.0)
+    xs = a + (b - a) * t
+    fs = f[:-1, None] + (f[1:, None] - f[:-1, None]) * t
+    ws = 0.5 * (b - a) * _GAUSS_W[None, :]
+    return xs, fs, ws
+
+
+def section_area_c(f, r):
+    """Cross-section of shape (c): slab |y| <= f cut from the disc of radius r  # paper Eq. (A) "A = r^2 (pi - phi + sin phi)"
+    with phi = pi - 2 arcsin(f/r) (Eq. A_beta)."""
+    phi = np.pi - 2.0 * np.arcsin(np.clip(np.asarray(f) / r, 0.0, 1.0))
+    return r**2 * (np.pi - phi + np.sin(phi))
+
+
+def profile_volume(x, f, shape: str) -> float:
+    """Exact volume (m^3) of the 3D shape built from the piecewise-linear profile.
+
+    (a) pi * int f^2 dx (paper V_a); (b) 4 * (int f dx) * f_max (paper V_b, half-depth f_max);
+    (c) int A(f) dx with A the slab-disc section of radius f_max (paper V_c, here integrated exactly
+    instead of the paper's mid-point rule)."""
+    x, f = validate_profile(x, f)
+    xs, fs, ws = _segment_quadrature(x, f)
+    if shape == "a":
+        return float(np.pi * np.sum(ws * fs**2))  # V_a = pi int f^2 dx
+    if shape == "b":
+        return float(4.0 * np.sum(ws * fs) * f.max())  # V_b = 4 A f_max
+    if shape == "c":
+        return float(np.sum(ws * section_area_c(fs, f.max())))  # V_c = int A dx
+    raise VleoInputError(f"unknown shape {shape!r} (use a, b or c)")
+
+
+def profile_a_ref(f, shape: str) -> float:
+    """Analytic projected frontal area (m^2): pi f_max^2 for (a) and (c), (2 f_max)^2 for (b)."""
+    fm = float(np.max(f))
+    if shape in ("a", "c"):
+        return np.pi * fm**2
+    if shape == "b":
+        return 4.0 * fm**2
+    raise VleoInputError(f"unknown shape {shape!r} (use a, b or c)")
+
+
+def synthetic_profile(shape: str, tail_pct: float = 0.0, length_m: float = 0.5, volume_m3: float = 4e-3,
+                      n_nodes: int = 41, nose_ratio: float = 0.55,
+                      tail_angle_deg: float = TAIL_ANGLE_DEG) -> tuple[np.ndarray, np.ndarray]:
+    """A convex, ogive-like front (f = f_max (q + (1-q)(1-(1-x/l_f)^2)), q = nose_ratio) followed by a
+    straight tail falling at `tail_angle_deg` over tail_pct % of the length, scaled so that the exact
+    volume of `shape` equals `volume_m3`. Stands in for optimiser output in tests (same file format)."""
+    if shape not in SHAPES:
+        raise VleoInputError(f"unknown shape {shape!r} (use a, b or c)")
+    if not 0.0 <= tail_pct < 100.0:
+        raise VleoInputError(f"tail_pct must be in [0, 100), got {tail_pct!r}")
+    l_tail = length_m * tail_pct / 100.0
+    l_front = length_m - l_tail
+    n_tail = int(round((n_nodes - 1) * tail_pct / 100.0))
+    n_front = n_nodes - 1 - n_tail
+    xf = np.linspace(0.0, l_front, n_front + 1)
+    xt = np.linspace(l_front, length_m, n_tail + 1)[1:]
+    x = np.concatenate([xf, xt])
+    front_shape = nose_ratio + (1.0 - nose_ratio) * (1.0 - (1.0 - xf / l_front) ** 2)
+    drop = (xt - l_front) * np.tan(np.radians(tail_angle_deg))
+
+    def build(fmax):
+        return np.concatenate([fmax * front_shape, fmax - drop])
+
+    def excess(fmax):
+        return profile_volume(x, np.maximum(build(fmax), 1e-9), shape) - volume_m3
+
+    lo = max(drop.max() if drop.size else 0.0, 1e-4) * 1.0001
+    fmax = brentq(excess, lo, 1.0, xtol=1e-15, rtol=1e-14)
+    f = build(fmax)
+    return validate_profile(x, f)
