@@ -59,7 +59,8 @@ dsmc:
     optimised: 2000000
     ring: 2000000
     aoa: 2000000
-  field: [reference, opt-a-t0-s0.95, opt-a-t25-s0.95, ring2]   # bodies that also get density/velocity maps
+  # cases that also get density/velocity maps, as body:alpha_T=g[:aoa] (the paper's Figs. 13-17)
+  field: ["reference:0.95", "opt-a-t0-s0.95:0.95", "opt-a-t25-s0.95:0.95", "opt-a-t25-s0.95:0.95:4", "ring2:0.95", "ring2:0.00"]
   field_cells: [160, 64]
 
 lifetime:

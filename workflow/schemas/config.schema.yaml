@@ -103,7 +103,10 @@ properties:
           optimised: {type: integer, minimum: 1000, default: 2000000}
           ring: {type: integer, minimum: 1000, default: 2000000}
           aoa: {type: integer, minimum: 1000, default: 2000000}
-      field: {type: array, items: {type: string}, default: [reference, opt-a-t0-s0.95, opt-a-t25-s0.95, ring2]}
+      field:
+        type: array
+        items: {type: string, pattern: "^(reference|ring[123]|opt-[abc]-t(0|25|50|75)-s[01]\\.\\d\\d):[01]\\.\\d\\d(:\\d+(\\.\\d+)?)?$"}
+        default: ["reference:0.95", "opt-a-t0-s0.95:0.95", "opt-a-t25-s0.95:0.95", "ring2:0.95", "ring2:0.00"]
       field_cells: {type: array, items: {type: integer, minimum: 4, maximum: 2048}, minItems: 2, maxItems: 2, default: [160, 64]}
   lifetime:
     type: object
