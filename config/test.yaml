@@ -1,0 +1,29 @@
+# Reduced grid for CI and the end-to-end test (tests/test_workflow_e2e.py): every step and every table of
+# the study, at low particle counts and mesh resolution. Merged over config/config.yaml:
+#   snakemake -j2 --configfile config/test.yaml
+grid:
+  surfaces: [0.95, 0.65]
+  shapes: [a, c]
+  tails: [0, 25]
+  rings: [2]
+  ring_surfaces: [0.95, 0.00]
+  aoa_deg: [4]
+  aoa_surface: 0.95
+  aoa_bodies: [reference, opt-a-t25]
+
+optimise:
+  n_sections: 20
+
+mesh:
+  n_around: 48
+  n_along: 1
+
+dsmc:
+  batches: 8
+  particles:
+    reference: 40000
+    optimised: 40000
+    ring: 40000
+    aoa: 40000
+  field: ["reference:0.95"]
+  field_cells: [40, 16]
