@@ -1,0 +1,11 @@
+"""Free-molecular DSMC (collisionless test-particle tracing) on closed triangle meshes, in numba.
+
+`run_dsmc` is the entry point; see docs/dsmc.md for the model and the figures."""
+
+from .api import DsmcResult, run_dsmc
+from .bvh import Bvh, build_bvh
+from .field import FieldSpec, FlowField, write_field_outputs
+from .mesh import check_closed, load_mesh, projected_area
+
+__all__ = ["DsmcResult", "run_dsmc", "Bvh", "build_bvh", "FieldSpec", "FlowField", "write_field_outputs",
+           "check_closed", "load_mesh", "projected_area"]

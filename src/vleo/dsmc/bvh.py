@@ -1,0 +1,301 @@
+"""Bounding-volume hierarchy over a triangle mesh (flat node arrays, binned SAH build) and a watertight
+closest-hit ray query (Woop, Benthin & Wald, JCGT 2013)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+LEAF_SIZE = 4  # triangles per leaf: the split continues while a node holds more
+_NBINS = 16  # SAH bins per axis
+_STACK = 64  # traversal stack depth (a balanced tree over 1e9 triangles needs ~30)
+
+
+@dataclass
+class Bvh:
+    """Nodes: box (bmin, bmax); `first`, `count`: a leaf holds triangles first..first+count-1 (in BVH
+    order), an inner node (count = 0) has children first and first + 1. Triangles are stored in BVH order:
+    v0, v1, v2, outward unit normal n, and `tri_index` maps them back to the mesh's face numbers."""
+
+    bmin: np.ndarray
+    bmax: np.ndarray
+    first: np.ndarray
+    count: np.ndarray
+    v0: np.ndarray
+    v1: np.ndarray
+    v2: np.ndarray
+    normal: np.ndarray
+    tri_index: np.ndarray
+
+    @property
+    def n_nodes(self) -> int:
+        return len(self.first)
+
+    def depth(self) -> int:
+        return int(_depth(self.first, self.count))
+
+
+@njit(cache=True)
+def _area(lo, hi):
+    dx, dy, dz = hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]
+    if dx < 0.0:
+        return 0.0
+    return 2.0 * (dx * dy + dy * dz + dz * dx)
+
+
+@njit(cache=True)
+def _build(tmin, tmax, cent, leaf_size):
+    n = tmin.shape[0]
+    idx = np.arange(n)
+    max_nodes = 2 * n + 1
+    bmin = np.empty((max_nodes, 3))
+    bmax = np.empty((max_nodes, 3))
+    first = np.zeros(max_nodes, np.int64)
+    count = np.zeros(max_nodes, np.int64)
+    st_node = np.empty(128, np.int64)
+    st_lo = np.empty(128, np.int64)
+    st_hi = np.empty(128, np.int64)
+    sp = 0
+    st_node[0], st_lo[0], st_hi[0] = 0, 0, n
+    sp = 1
+    n_nodes = 1
+    bin_lo = np.empty((_NBINS, 3))
+    bin_hi = np.empty((_NBINS, 3))
+    bin_n = np.empty(_NBINS, np.int64)
+    lo_acc = np.empty(3)
+    hi_acc = np.empty(3)
+    right_area = np.empty(_NBINS)
+    right_n = np.empty(_NBINS, np.int64)
+    while sp > 0:
+        sp -= 1
+        node, lo, hi = st_node[sp], st_lo[sp], st_hi[sp]
+        # node box and centroid box
+        cmin = np.full(3, np.inf)
+        cmax = np.full(3, -np.inf)
+        for k in range(3):
+            bmin[node, k] = np.inf
+            bmax[node, k] = -np.inf
+        for j in range(lo, hi):
+            t = idx[j]
+            for k in range(3):
+                bmin[node, k] = min(bmin[node, k], tmin[t, k])
+                bmax[node, k] = max(bmax[node, k], tmax[t, k])
+                cmin[k] = min(cmin[k], cent[t, k])
+                cmax[k] = max(cmax[k], cent[t, k])
+        m = hi - lo
+        if m <= leaf_size:
+            first[node], count[node] = lo, m
+            continue
+        best_cost, best_axis, best_split = np.inf, -1, -1
+        for axis in range(3):
+            extent = cmax[axis] - cmin[axis]
+            if extent <= 0.0:
+                continue
+            for b in range(_NBINS):
+                bin_n[b] = 0
+                for k in range(3):
+                    bin_lo[b, k] = np.inf
+                    bin_hi[b, k] = -np.inf
+            scale = _NBINS / extent
+            for j in range(lo, hi):
+                t = idx[j]
+                b = min(int((cent[t, axis] - cmin[axis]) * scale), _NBINS - 1)
+                bin_n[b] += 1
+                for k in range(3):
+                    bin_lo[b, k] = min(bin_lo[b, k], tmin[t, k])
+                    bin_hi[b, k] = max(bin_hi[b, k], tmax[t, k])
+            # sweep from the right: area and count of bins b..NBINS-1
+            for k in range(3):
+                lo_acc[k], hi_acc[k] = np.inf, -np.inf
+            cnt = 0
+            for b in range(_NBINS - 1, 0, -1):
+                cnt += bin_n[b]
+                for k in range(3):
+                    lo_acc[k] = min(lo_acc[k], bin_lo[b, k])
+                    hi_acc[k] = max(hi_acc[k], bin_hi[b, k])
+                right_area[b] = _area(lo_acc, hi_acc) if cnt > 0 else 0.0
+                right_n[b] = cnt
+            for k in range(3):
+                lo_acc[k], hi_acc[k] = np.inf, -np.inf
+            cnt = 0
+            for b in range(0, _NBINS - 1):
+                cnt += bin_n[b]
+                for k in range(3):
+                    lo_acc[k] = min(lo_acc[k], bin_lo[b, k])
+                    hi_acc[k] = max(hi_acc[k], bin_hi[b, k])
+                if cnt == 0 or right_n[b + 1] == 0:
+                    continue
+                cost = _area(lo_acc, hi_acc) * cnt + right_area[b + 1] * right_n[b + 1]
+                if cost < best_cost:
+                    best_cost, best_axis, best_split = cost, axis, b + 1
+        mid = lo
+        if best_axis >= 0:
+            extent = cmax[best_axis] - cmin[best_axis]
+            scale = _NBINS / extent
+            i, j = lo, hi - 1
+            while i <= j:
+                b = min(int((cent[idx[i], best_axis] - cmin[best_axis]) * scale), _NBINS - 1)
+                if b < best_split:
+                    i += 1
+                else:
+                    idx[i], idx[j] = idx[j], idx[i]
+                    j -= 1
+            mid = i
+        if mid == lo or mid == hi:
+            if best_axis < 0 and m <= 64:  # coincident centroids: nothing separates them
+                first[node], count[node] = lo, m
+                continue
+            mid = lo + m // 2  # degenerate split: halve the index range
+        left = n_nodes
+        n_nodes += 2
+        first[node], count[node] = left, 0
+        st_node[sp], st_lo[sp], st_hi[sp] = left + 1, mid, hi
+        st_node[sp + 1], st_lo[sp + 1], st_hi[sp + 1] = left, lo, mid
+        sp += 2
+    return bmin[:n_nodes].copy(), bmax[:n_nodes].copy(), first[:n_nodes].copy(), count[:n_nodes].copy(), idx
+
+
+@njit(cache=True)
+def _depth(first, count):
+    best = 0
+    st = np.empty(_STACK, np.int64)
+    dp = np.empty(_STACK, np.int64)
+    st[0], dp[0] = 0, 1
+    sp = 1
+    while sp > 0:
+        sp -= 1
+        node, d = st[sp], dp[sp]
+        best = max(best, d)
+        if count[node] == 0:
+            st[sp], dp[sp] = first[node], d + 1
+            st[sp + 1], dp[sp + 1] = first[node] + 1, d + 1
+            sp += 2
+    return best
+
+
+def build_bvh(vertices, faces, leaf_size: int = LEAF_SIZE) -> Bvh:
+    """SAH BVH over triangles `faces` (int, (T, 3)) of `vertices` ((V, 3), metres)."""
+    vertices = np.ascontiguousarray(vertices, dtype=np.float64)
+    faces = np.ascontiguousarray(faces, dtype=np.int64)
+    tri = vertices[faces]
+    tmin, tmax = tri.min(axis=1), tri.max(axis=1)
+    cent = tri.mean(axis=1)
+    bmin, bmax, first, count, order = _build(tmin, tmax, cent, leaf_size)
+    tri = tri[order]
+    cross = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    norm = np.linalg.norm(cross, axis=1)
+    normal = cross / np.where(norm > 0, norm, 1.0)[:, None]
+    c = np.ascontiguousarray
+    return Bvh(bmin, bmax, first, count, c(tri[:, 0]), c(tri[:, 1]), c(tri[:, 2]), c(normal), order)
+
+
+@njit(cache=True, inline="always")
+def _slab(ox, oy, oz, ix, iy, iz, bmin, bmax, node, tmax):
+    """Entry distance of the ray into a node box, or inf when it misses within (0, tmax)."""
+    t0 = (bmin[node, 0] - ox) * ix
+    t1 = (bmax[node, 0] - ox) * ix
+    tn, tf = min(t0, t1), max(t0, t1)
+    t0 = (bmin[node, 1] - oy) * iy
+    t1 = (bmax[node, 1] - oy) * iy
+    tn, tf = max(tn, min(t0, t1)), min(tf, max(t0, t1))
+    t0 = (bmin[node, 2] - oz) * iz
+    t1 = (bmax[node, 2] - oz) * iz
+    tn, tf = max(tn, min(t0, t1)), min(tf, max(t0, t1))
+    tf = min(tf, tmax)
+    tn = max(tn, 0.0)
+    if tn <= tf:
+        return tn
+    return np.inf
+
+
+@njit(cache=True, inline="always")
+def _safe_inv(x):
+    if abs(x) < 1e-300:
+        return 1e300 if x >= 0.0 else -1e300
+    return 1.0 / x
+
+
+@njit(cache=True)
+def closest_hit(ox, oy, oz, dx, dy, dz, tmax, skip, bmin, bmax, first, count, v0, v1, v2, stack):
+    """Nearest triangle hit by the ray o + t d, 0 < t < tmax, ignoring triangle `skip` (the one the ray
+    leaves from). Watertight: a ray through a shared edge or vertex hits at least one of its triangles.
+    Returns (t, triangle in BVH order or -1)."""
+    ix, iy, iz = _safe_inv(dx), _safe_inv(dy), _safe_inv(dz)
+    # ray-dependent shear of the watertight test: z along the dominant direction component
+    ax, ay, az = abs(dx), abs(dy), abs(dz)
+    if ax >= ay and ax >= az:
+        kz = 0
+    elif ay >= az:
+        kz = 1
+    else:
+        kz = 2
+    kx = (kz + 1) % 3
+    ky = (kx + 1) % 3
+    d = (dx, dy, dz)
+    dkz = d[kz]
+    if dkz < 0.0:
+        kx, ky = ky, kx
+    dkx, dky = d[kx], d[ky]
+    sx, sy, sz = dkx / dkz, dky / dkz, 1.0 / dkz
+    o = (ox, oy, oz)
+    okx, oky, okz = o[kx], o[ky], o[kz]
+
+    best_t, best = tmax, -1
+    if _slab(ox, oy, oz, ix, iy, iz, bmin, bmax, 0, best_t) == np.inf:
+        return best_t, best
+    sp = 0
+    node = 0
+    while True:
+        c = count[node]
+        if c > 0:
+            f = first[node]
+            for tri in range(f, f + c):
+                if tri == skip:
+                    continue
+                a_z = v0[tri, kz] - okz
+                b_z = v1[tri, kz] - okz
+                c_z = v2[tri, kz] - okz
+                a_x = v0[tri, kx] - okx - sx * a_z
+                a_y = v0[tri, ky] - oky - sy * a_z
+                b_x = v1[tri, kx] - okx - sx * b_z
+                b_y = v1[tri, ky] - oky - sy * b_z
+                c_x = v2[tri, kx] - okx - sx * c_z
+                c_y = v2[tri, ky] - oky - sy * c_z
+                u = c_x * b_y - c_y * b_x
+                v = a_x * c_y - a_y * c_x
+                w = b_x * a_y - b_y * a_x
+                if (u < 0.0 or v < 0.0 or w < 0.0) and (u > 0.0 or v > 0.0 or w > 0.0):
+                    continue
+                det = u + v + w
+                if det == 0.0:
+                    continue
+                tt = (u * a_z + v * b_z + w * c_z) * sz
+                t = tt / det
+                if t > 0.0 and t < best_t:
+                    best_t, best = t, tri
+        else:
+            left = first[node]
+            right = left + 1
+            tl = _slab(ox, oy, oz, ix, iy, iz, bmin, bmax, left, best_t)
+            tr = _slab(ox, oy, oz, ix, iy, iz, bmin, bmax, right, best_t)
+            if tl < np.inf:
+                if tr < np.inf:  # visit the nearer child first, keep the other
+                    if tr < tl:
+                        left, right = right, left
+                    stack[sp] = right
+                    sp += 1
+                node = left
+                continue
+            if tr < np.inf:
+                node = right
+                continue
+        # pop until a node that can still hold a nearer hit
+        while True:
+            if sp == 0:
+                return best_t, best
+            sp -= 1
+            node = stack[sp]
+            if _slab(ox, oy, oz, ix, iy, iz, bmin, bmax, node, best_t) < np.inf:
+                break

@@ -1,0 +1,120 @@
+"""Flow field around the body: number density and mean velocity on an x-y grid (slab |z - z_c| < dz),
+from the track-length estimator, written as PNG maps and a legacy VTK file (ParaView)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import VleoInputError
+from ..io import atomic_path
+
+
+@dataclass(frozen=True)
+class FieldSpec:
+    """Grid request. The injection box grows by `margin_m` on every side so that the grid covers free
+    stream around the body; `half_thickness_m` (default: one cell) is the slab half-width about z = z_c
+    (the body's mid-plane)."""
+
+    nx: int = 200
+    ny: int = 80
+    margin_m: float = 0.1
+    half_thickness_m: float | None = None
+
+    def __post_init__(self):
+        if self.nx < 2 or self.ny < 2:
+            raise VleoInputError(f"field grid needs at least 2 x 2 cells, got {self.nx} x {self.ny}")
+        if not np.isfinite(self.margin_m) or self.margin_m < 0:
+            raise VleoInputError(f"field margin must be >= 0 m, got {self.margin_m!r}")
+
+
+@dataclass
+class FlowField:
+    """Cell-centred maps: number_density (1/m^3, ny x nx after .T), velocity (m/s, 3 components)."""
+
+    x: np.ndarray  # cell centres, m
+    y: np.ndarray
+    z_range: tuple[float, float]
+    number_density: np.ndarray  # (nx, ny)
+    velocity: np.ndarray  # (nx, ny, 3)
+    free_stream_density: float
+
+    @classmethod
+    def from_tally(cls, raw, glo, gcell, zlo, zhi, n_batches, free_stream_density):
+        cell_volume = gcell[0] * gcell[1] * (zhi - zlo)
+        dwell = raw[..., 0]
+        n = dwell / (cell_volume * n_batches)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            vel = np.where(dwell[..., None] > 0, raw[..., 1:4] / dwell[..., None], np.nan)
+        nx, ny = raw.shape[:2]
+        x = glo[0] + (np.arange(nx) + 0.5) * gcell[0]
+        y = glo[1] + (np.arange(ny) + 0.5) * gcell[1]
+        return cls(x, y, (zlo, zhi), n, vel, free_stream_density)
+
+    def write_vtk(self, path) -> None:
+        """Legacy VTK STRUCTURED_POINTS (ASCII), cell centres as points: number_density, velocity."""
+        nx, ny = self.number_density.shape
+        dx = self.x[1] - self.x[0]
+        dy = self.y[1] - self.y[0]
+        zc = 0.5 * (self.z_range[0] + self.z_range[1])
+        lines = ["# vtk DataFile Version 3.0", "vleo dsmc flow field (number density 1/m^3, velocity m/s)",
+                 "ASCII", "DATASET STRUCTURED_POINTS", f"DIMENSIONS {nx} {ny} 1",
+                 f"ORIGIN {self.x[0]:.9g} {self.y[0]:.9g} {zc:.9g}", f"SPACING {dx:.9g} {dy:.9g} 1",
+                 f"POINT_DATA {nx * ny}", "SCALARS number_density double 1", "LOOKUP_TABLE default"]
+        # VTK point order: x fastest, then y
+        lines += [f"{v:.6e}" for v in self.number_density.T.ravel()]
+        lines.append("VECTORS velocity double")
+        vel = np.nan_to_num(self.velocity, nan=0.0).transpose(1, 0, 2).reshape(-1, 3)
+        lines += [f"{a:.6e} {b:.6e} {c:.6e}" for a, b, c in vel]
+        with atomic_path(path) as tmp:
+            tmp.write_text("\n".join(lines) + "\n")
+
+    def write_png(self, path, quantity: str = "number_density", outline=None, title: str = "") -> None:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        if quantity == "number_density":
+            data, label = self.number_density / self.free_stream_density, "n / n$_\\infty$"
+        else:
+            data, label = np.linalg.norm(self.velocity, axis=-1), "|mean velocity| / m s$^{-1}$"
+        ext = [self.x[0] - 0.5 * (self.x[1] - self.x[0]), self.x[-1] + 0.5 * (self.x[1] - self.x[0]),
+               self.y[0] - 0.5 * (self.y[1] - self.y[0]), self.y[-1] + 0.5 * (self.y[1] - self.y[0])]
+        fig, ax = plt.subplots(figsize=(9, 9 * (ext[3] - ext[2]) / (ext[1] - ext[0]) + 1.2))
+        im = ax.imshow(data.T, origin="lower", extent=ext, cmap="viridis", aspect="equal")
+        if outline is not None:
+            for seg in outline:
+                ax.plot(seg[:, 0], seg[:, 1], color="white", lw=1.0)
+        ax.set_xlabel("x / m")
+        ax.set_ylabel("y / m")
+        ax.set_title(title)
+        fig.colorbar(im, ax=ax, label=label, shrink=0.8)
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=120, bbox_inches="tight", format="png")
+        plt.close(fig)
+
+
+def mid_plane_outline(mesh, z: float):
+    """Body cross-section at z as a list of (k, 2) polylines (for drawing over the maps)."""
+    try:
+        sec = mesh.section(plane_origin=[0.0, 0.0, z], plane_normal=[0.0, 0.0, 1.0])
+    except Exception:
+        return None
+    if sec is None:
+        return None
+    return [sec.vertices[e.points][:, :2] for e in sec.entities]
+
+
+def write_field_outputs(field: FlowField, out_dir, mesh=None, title: str = "") -> list[Path]:
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    zc = 0.5 * (field.z_range[0] + field.z_range[1])
+    outline = mid_plane_outline(mesh, zc) if mesh is not None else None
+    paths = [out_dir / "field.vtk", out_dir / "number_density.png", out_dir / "velocity.png"]
+    field.write_vtk(paths[0])
+    field.write_png(paths[1], "number_density", outline, title)
+    field.write_png(paths[2], "velocity", outline, title)
+    return paths

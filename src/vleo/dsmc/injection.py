@@ -1,0 +1,175 @@
+"""Free-stream injection through all six faces of a box around the body.
+
+A drifting Maxwellian gas (drift V, most probable thermal speed c = sqrt(2kT/m)) crosses a face with
+inward unit normal n_in at the one-sided number flux per area
+    Phi = n c (exp(-a^2) + sqrt(pi) a (1 + erf a)) / (2 sqrt(pi)),  a = V.n_in / c   # DESIGN.md, injection
+and the crossing molecules have the normal velocity density ~ v_n exp(-(v_n - V.n_in)^2 / c^2), v_n > 0,
+the tangential components Gaussian (variance c^2/2) around the drift's tangential part.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+from scipy.special import erf
+
+from .rng import next_uniform
+
+# Faces of the box: (axis, side). side = 0 is the min face (inward normal +axis), 1 the max face.
+FACES = ((0, 0), (0, 1), (1, 0), (1, 1), (2, 0), (2, 1))
+
+
+@dataclass(frozen=True)
+class InjectionBox:
+    """Axis-aligned box, metres. Every particle starts on its surface and ends when it leaves it."""
+
+    lo: np.ndarray
+    hi: np.ndarray
+
+    @classmethod
+    def around(cls, vertices, margin_m: float = 0.0, rel_pad: float = 1e-6) -> "InjectionBox":
+        lo, hi = np.min(vertices, axis=0), np.max(vertices, axis=0)
+        pad = margin_m + rel_pad * float(np.max(hi - lo))  # tight, yet strictly outside the body
+        return cls(lo - pad, hi + pad)
+
+    def face_area(self, face: int) -> float:
+        axis = FACES[face][0]
+        ext = self.hi - self.lo
+        return float(np.prod(np.delete(ext, axis)))
+
+    def inward_normal(self, face: int) -> np.ndarray:
+        axis, side = FACES[face]
+        n = np.zeros(3)
+        n[axis] = 1.0 if side == 0 else -1.0
+        return n
+
+
+def one_sided_flux(n, c, a):
+    """Number flux per area, 1/(m^2 s)  # DESIGN.md: n c (e^(-a^2) + sqrt(pi) a (1 + erf a)) / (2 sqrt(pi))"""
+    a = np.asarray(a, dtype=float)
+    return n * c * (np.exp(-a * a) + np.sqrt(np.pi) * a * (1.0 + erf(a))) / (2.0 * np.sqrt(np.pi))
+
+
+def face_fluxes(box: InjectionBox, velocity, number_densities, thermal_speeds, faces=range(6)):
+    """Molecules per second entering through each face, (species, 6); faces not listed get 0."""
+    velocity = np.asarray(velocity, dtype=float)
+    out = np.zeros((len(number_densities), 6))
+    for f in faces:
+        a = velocity @ box.inward_normal(f) / np.asarray(thermal_speeds)
+        out[:, f] = one_sided_flux(np.asarray(number_densities), np.asarray(thermal_speeds), a) * box.face_area(f)
+    return out
+
+
+def allocate(flux, n_per_batch: int) -> np.ndarray:
+    """Particles per (species, face) group in one batch, proportional to flux (largest remainder).
+
+    Every group with flux gets at least one particle, so no flux is dropped and the estimator
+    weight = flux / count stays unbiased."""
+    flux = np.asarray(flux, dtype=float)
+    flat = flux.ravel()
+    live = flat > 0
+    n_live = int(live.sum())
+    if n_per_batch < n_live:
+        raise ValueError(f"need at least {n_live} particles per batch, got {n_per_batch}")
+    alloc = np.zeros(flat.size, np.int64)
+    alloc[live] = 1
+    rest = n_per_batch - n_live
+    share = flat / flat.sum() * rest
+    base = np.floor(share).astype(np.int64)
+    alloc += base
+    left = rest - int(base.sum())
+    if left > 0:
+        order = np.argsort(-(share - base), kind="stable")
+        alloc[order[:left]] += 1
+    return alloc.reshape(flux.shape)
+
+
+@njit(cache=True)
+def _normal(state):
+    """Standard normal pair by Box-Muller, and the advanced counter."""
+    u1, state = next_uniform(state)
+    u2, state = next_uniform(state)
+    r = np.sqrt(-2.0 * np.log(u1))
+    return r * np.cos(2.0 * np.pi * u2), r * np.sin(2.0 * np.pi * u2), state
+
+
+@njit(cache=True)
+def sample_flux_normal(a, state):
+    """x > 0 with density ~ x exp(-(x - a)^2): the normal speed (in units of c) of molecules crossing
+    a face whose inward drift component is a*c. Exact rejection sampling, any a."""
+    if a >= 0.0:
+        # envelope (a + |y|) exp(-y^2), y = x - a > -a: mixture of a Gaussian and a two-sided Rayleigh
+        w_gauss = a * np.sqrt(np.pi) * 0.5 * (1.0 + _erf(a))
+        w_ray = 1.0 - 0.5 * np.exp(-a * a)
+        while True:
+            u, state = next_uniform(state)
+            if u * (w_gauss + w_ray) < w_gauss:
+                while True:
+                    z, _, state = _normal(state)
+                    y = z * np.sqrt(0.5)
+                    if y > -a:
+                        break
+            else:
+                while True:
+                    u1, state = next_uniform(state)
+                    u2, state = next_uniform(state)
+                    y = np.sqrt(-np.log(u1))
+                    if u2 < 0.5:
+                        y = -y
+                    if y > -a:
+                        break
+            x = a + y
+            u, state = next_uniform(state)
+            if u * (a + abs(y)) <= x:
+                return x, state
+    b = -a
+    if b < 0.5:
+        while True:  # Rayleigh x exp(-x^2) proposal, accept with exp(-2 b x - b^2) / exp(-b^2)
+            u1, state = next_uniform(state)
+            u2, state = next_uniform(state)
+            x = np.sqrt(-np.log(u1))
+            if u2 <= np.exp(-2.0 * b * x):
+                return x, state
+    while True:  # Gamma(2, 2b) proposal x exp(-2 b x), accept with exp(-x^2)
+        u1, state = next_uniform(state)
+        u2, state = next_uniform(state)
+        u3, state = next_uniform(state)
+        x = -(np.log(u1) + np.log(u2)) / (2.0 * b)
+        if u3 <= np.exp(-x * x):
+            return x, state
+
+
+@njit(cache=True)
+def _erf(x):
+    """erf to ~1e-15 (series / continued fraction); only used for mixture weights of the sampler."""
+    ax = abs(x)
+    if ax < 2.5:
+        term = ax
+        s = ax
+        k = 0
+        while abs(term) > 1e-17 * abs(s):
+            k += 1
+            term *= -ax * ax / k
+            s += term / (2 * k + 1)
+        r = 2.0 / np.sqrt(np.pi) * s
+    else:
+        # erfc continued fraction (Lentz), accurate for ax >= 2.5
+        tiny = 1e-300
+        f = ax
+        cc = ax
+        dd = 0.0
+        for k in range(1, 200):
+            an = k * 0.5
+            dd = ax + an * dd
+            dd = tiny if dd == 0.0 else dd
+            cc = ax + an / cc
+            cc = tiny if cc == 0.0 else cc
+            dd = 1.0 / dd
+            delta = cc * dd
+            f *= delta
+            if abs(delta - 1.0) < 1e-16:
+                break
+        r = 1.0 - np.exp(-ax * ax) / np.sqrt(np.pi) / f
+    return r if x >= 0 else -r

@@ -1,0 +1,227 @@
+"""The tracing kernel: inject, fly straight, reflect on the mesh until the particle leaves the box, tally.
+
+Work is split into a fixed number of slots (independent of the thread count); slot s owns batches
+s, s + S, s + 2S, ... and its own surface and field tallies, and within a batch particles run in index
+order. Every sum therefore happens in the same order for any number of threads."""
+
+import numpy as np
+from numba import njit, prange
+
+from .bvh import closest_hit
+from .injection import _normal, sample_flux_normal
+from .rng import next_uniform, stream_key
+from .wall import reflect
+
+# columns of the per-batch integer statistics
+ST_HIT_PARTICLES, ST_MULTI, ST_HITS, ST_CAP, ST_LEAK, ST_EXITED, ST_MAX_HITS = range(7)
+N_STATS = 7
+# columns of the per-triangle tallies: impulse rate on the body (3), energy rate into the wall, hit rate
+N_TRI = 5
+# field channels: number density (time-weighted), and time-weighted velocity components
+N_FIELD = 4
+
+
+@njit(cache=True, inline="always")
+def _box_exit(px, py, pz, dx, dy, dz, lo, hi):
+    t = np.inf
+    if dx > 0.0:
+        t = min(t, (hi[0] - px) / dx)
+    elif dx < 0.0:
+        t = min(t, (lo[0] - px) / dx)
+    if dy > 0.0:
+        t = min(t, (hi[1] - py) / dy)
+    elif dy < 0.0:
+        t = min(t, (lo[1] - py) / dy)
+    if dz > 0.0:
+        t = min(t, (hi[2] - pz) / dz)
+    elif dz < 0.0:
+        t = min(t, (lo[2] - pz) / dz)
+    return max(t, 0.0)
+
+
+@njit(cache=True, inline="always")
+def _place(axis, a, b, c):
+    """(x, y, z) from the components along axis, axis + 1, axis + 2 (cyclic)."""
+    if axis == 0:
+        return a, b, c
+    if axis == 1:
+        return c, a, b
+    return b, c, a
+
+
+@njit(cache=True)
+def field_segment(px, py, pz, dx, dy, dz, t_end, dwell_per_m, vx, vy, vz, fld, glo, gcell, zlo, zhi):
+    """Track-length estimator: add weight * time in cell (and * velocity) for every x-y cell that the
+    segment o + t d, 0 <= t <= t_end, crosses inside the slab zlo < z < zhi."""
+    nx, ny = fld.shape[0], fld.shape[1]
+    ta, tb = 0.0, t_end
+    if abs(dz) < 1e-300:
+        if pz <= zlo or pz >= zhi:
+            return
+    else:
+        t0, t1 = (zlo - pz) / dz, (zhi - pz) / dz
+        ta, tb = max(ta, min(t0, t1)), min(tb, max(t0, t1))
+    gx1, gy1 = glo[0] + nx * gcell[0], glo[1] + ny * gcell[1]
+    if abs(dx) < 1e-300:
+        if px <= glo[0] or px >= gx1:
+            return
+    else:
+        t0, t1 = (glo[0] - px) / dx, (gx1 - px) / dx
+        ta, tb = max(ta, min(t0, t1)), min(tb, max(t0, t1))
+    if abs(dy) < 1e-300:
+        if py <= glo[1] or py >= gy1:
+            return
+    else:
+        t0, t1 = (glo[1] - py) / dy, (gy1 - py) / dy
+        ta, tb = max(ta, min(t0, t1)), min(tb, max(t0, t1))
+    if ta >= tb:
+        return
+    x0 = px + ta * dx
+    y0 = py + ta * dy
+    ix = min(max(int((x0 - glo[0]) / gcell[0]), 0), nx - 1)
+    iy = min(max(int((y0 - glo[1]) / gcell[1]), 0), ny - 1)
+    sx = 1 if dx > 0 else -1
+    sy = 1 if dy > 0 else -1
+    if abs(dx) > 1e-300:
+        nxt = glo[0] + (ix + (1 if dx > 0 else 0)) * gcell[0]
+        tx = (nxt - px) / dx
+        dtx = gcell[0] / abs(dx)
+    else:
+        tx, dtx = np.inf, np.inf
+    if abs(dy) > 1e-300:
+        nyt = glo[1] + (iy + (1 if dy > 0 else 0)) * gcell[1]
+        ty = (nyt - py) / dy
+        dty = gcell[1] / abs(dy)
+    else:
+        ty, dty = np.inf, np.inf
+    t = ta
+    while t < tb:
+        tn = min(tx, ty, tb)
+        dwell = (tn - t) * dwell_per_m
+        if dwell > 0.0:
+            fld[ix, iy, 0] += dwell
+            fld[ix, iy, 1] += dwell * vx
+            fld[ix, iy, 2] += dwell * vy
+            fld[ix, iy, 3] += dwell * vz
+        t = tn
+        if tn >= tb:
+            break
+        if tx <= ty:
+            ix += sx
+            tx += dtx
+        else:
+            iy += sy
+            ty += dty
+        if ix < 0 or ix >= nx or iy < 0 or iy >= ny:
+            break
+
+
+@njit(cache=True, parallel=True)
+def trace_chunk(p0, p1, seed, n_per_batch, n_batches, n_slots,
+                grp_species, grp_face, grp_offset, grp_weight,
+                box_lo, box_hi, drift, masses, c_gas, c_wall, alpha_t, g, ref_point,
+                bmin, bmax, first, count, v0, v1, v2, normal, nudge, max_reflections,
+                b_force, b_moment, b_heat, b_stats, b_speed_dev, s_tri,
+                do_field, glo, gcell, zlo, zhi, s_field):
+    """Trace particles p0..p1-1 of every batch (particle p of batch b has id b * n_per_batch + p)."""
+    n_groups = grp_species.shape[0]
+    for s in prange(n_slots):
+        stack = np.empty(64, np.int64)
+        tri_t = s_tri[s]
+        fld = s_field[s]
+        for b in range(s, n_batches, n_slots):
+            mx = my = mz = 0.0
+            heat = 0.0
+            dev = b_speed_dev[b]
+            for grp in range(n_groups):
+                lo_i = max(p0, grp_offset[grp])
+                hi_i = min(p1, grp_offset[grp + 1])
+                if lo_i >= hi_i:
+                    continue
+                k = grp_species[grp]
+                face = grp_face[grp]
+                axis = face // 2
+                sgn = 1.0 if face % 2 == 0 else -1.0
+                a1 = (axis + 1) % 3
+                a2 = (axis + 2) % 3
+                c = c_gas[k]
+                cw = c_wall[k]
+                m = masses[k]
+                wgt = grp_weight[grp]
+                sig = c * np.sqrt(0.5)
+                fx = fy = fz = 0.0
+                for i in range(lo_i, hi_i):
+                    state = stream_key(seed, b * n_per_batch + i)
+                    # --- injection: position uniform on the face, flux-weighted velocity
+                    x, state = sample_flux_normal(sgn * drift[axis] / c, state)
+                    z1, z2, state = _normal(state)
+                    u1, state = next_uniform(state)
+                    u2, state = next_uniform(state)
+                    vx, vy, vz = _place(axis, sgn * x * c, drift[a1] + sig * z1, drift[a2] + sig * z2)
+                    px, py, pz = _place(axis, box_lo[axis] if face % 2 == 0 else box_hi[axis],
+                                        box_lo[a1] + u1 * (box_hi[a1] - box_lo[a1]),
+                                        box_lo[a2] + u2 * (box_hi[a2] - box_lo[a2]))
+                    skip = -1
+                    hits = 0
+                    while True:
+                        v2s = vx * vx + vy * vy + vz * vz
+                        speed = np.sqrt(v2s)
+                        dx, dy, dz = vx / speed, vy / speed, vz / speed
+                        t, tri = closest_hit(px, py, pz, dx, dy, dz, np.inf, skip,
+                                             bmin, bmax, first, count, v0, v1, v2, stack)
+                        if tri < 0:
+                            if do_field:
+                                te = _box_exit(px, py, pz, dx, dy, dz, box_lo, box_hi)
+                                field_segment(px, py, pz, dx, dy, dz, te, wgt / speed, vx, vy, vz,
+                                              fld, glo, gcell, zlo, zhi)
+                            b_stats[b, ST_EXITED] += 1
+                            break
+                        if do_field:
+                            field_segment(px, py, pz, dx, dy, dz, t, wgt / speed, vx, vy, vz,
+                                          fld, glo, gcell, zlo, zhi)
+                        nx, ny, nz = normal[tri, 0], normal[tri, 1], normal[tri, 2]
+                        if dx * nx + dy * ny + dz * nz >= 0.0:
+                            b_stats[b, ST_LEAK] += 1  # reached a triangle from behind: inside the body
+                            break
+                        hx, hy, hz = px + t * dx, py + t * dy, pz + t * dz
+                        rx, ry, rz, state = reflect(vx, vy, vz, nx, ny, nz, g, alpha_t, cw, state)
+                        r2s = rx * rx + ry * ry + rz * rz
+                        dev = max(dev, abs(np.sqrt(r2s / v2s) - 1.0))
+                        jx, jy, jz = wgt * m * (vx - rx), wgt * m * (vy - ry), wgt * m * (vz - rz)
+                        e = wgt * 0.5 * m * (v2s - r2s)
+                        fx += jx
+                        fy += jy
+                        fz += jz
+                        ax_, ay_, az_ = hx - ref_point[0], hy - ref_point[1], hz - ref_point[2]
+                        mx += ay_ * jz - az_ * jy
+                        my += az_ * jx - ax_ * jz
+                        mz += ax_ * jy - ay_ * jx
+                        heat += e
+                        tri_t[tri, 0] += jx
+                        tri_t[tri, 1] += jy
+                        tri_t[tri, 2] += jz
+                        tri_t[tri, 3] += e
+                        tri_t[tri, 4] += wgt
+                        hits += 1
+                        b_stats[b, ST_HITS] += 1
+                        if hits >= max_reflections:
+                            b_stats[b, ST_CAP] += 1
+                            break
+                        # leave from the hit point, nudged off the wall, never re-testing this triangle
+                        px, py, pz = hx + nudge * nx, hy + nudge * ny, hz + nudge * nz
+                        vx, vy, vz = rx, ry, rz
+                        skip = tri
+                    if hits > 0:
+                        b_stats[b, ST_HIT_PARTICLES] += 1
+                        if hits > 1:
+                            b_stats[b, ST_MULTI] += 1
+                        if hits > b_stats[b, ST_MAX_HITS]:
+                            b_stats[b, ST_MAX_HITS] = hits
+                b_force[b, k, 0] += fx
+                b_force[b, k, 1] += fy
+                b_force[b, k, 2] += fz
+            b_moment[b, 0] += mx
+            b_moment[b, 1] += my
+            b_moment[b, 2] += mz
+            b_heat[b] += heat
+            b_speed_dev[b] = dev
