@@ -26,20 +26,21 @@ PAPER_REFERENCE_RADIUS_M = 0.05  # radius that reproduces the paper's A_ref = 7.
 
 @dataclass(frozen=True)
 class MeshResolution:
-    """Mesh resolution: `sections` facets around every round section, each profile segment split into
-    `axial_refine` pieces along x (planar facets make that geometry-neutral; it only shrinks panels)."""
+    """Mesh resolution (config `mesh:` block): `n_around` facets around every round section, each profile
+    segment split into `n_along` pieces along x (the facets are planar, so this is geometry-neutral and
+    only shrinks panels)."""
 
-    sections: int = 128
-    axial_refine: int = 1
+    n_around: int = 192
+    n_along: int = 2
 
     def __post_init__(self):
-        if int(self.sections) != self.sections or self.sections < 8:
-            raise VleoInputError(f"sections must be an integer >= 8, got {self.sections!r}")
-        if int(self.axial_refine) != self.axial_refine or self.axial_refine < 1:
-            raise VleoInputError(f"axial_refine must be an integer >= 1, got {self.axial_refine!r}")
+        if int(self.n_around) != self.n_around or self.n_around < 8:
+            raise VleoInputError(f"n_around must be an integer >= 8, got {self.n_around!r}")
+        if int(self.n_along) != self.n_along or self.n_along < 1:
+            raise VleoInputError(f"n_along must be an integer >= 1, got {self.n_along!r}")
 
     def doubled(self) -> "MeshResolution":
-        return MeshResolution(2 * self.sections, 2 * self.axial_refine)
+        return MeshResolution(2 * self.n_around, 2 * self.n_along)
 
 
 def equal_area_scale(sections: int) -> float:
@@ -73,13 +74,21 @@ def _to_trimesh(man: m3d.Manifold, axis_from_z: bool) -> trimesh.Trimesh:
     return tm
 
 
+def _counter_clockwise(pts: np.ndarray) -> np.ndarray:
+    """The CrossSection's positive fill rule keeps only counter-clockwise outlines: orient them so."""
+    x, y = pts[:, 0], pts[:, 1]
+    signed = 0.5 * np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y)
+    return pts if signed > 0 else pts[::-1]
+
+
 def _revolve(radius, axial, sections: int) -> trimesh.Trimesh:
     """Revolve the closed meridional outline (radius, axial) about the x axis (equal-area N-gons)."""
     k = equal_area_scale(sections)
     pts = np.column_stack([np.asarray(radius, float) * k, np.asarray(axial, float)])
     keep = np.ones(len(pts), bool)
     keep[1:] = np.any(np.abs(np.diff(pts, axis=0)) > 0, axis=1)  # drop repeated points (pointed ends)
-    man = m3d.Manifold.revolve(m3d.CrossSection([pts[keep]]), sections)
+    pts = _counter_clockwise(pts[keep])
+    man = m3d.Manifold.revolve(m3d.CrossSection([pts]), sections)
     return _to_trimesh(man, axis_from_z=True)
 
 
@@ -101,10 +110,10 @@ def reference_cylinder(length_m: float = LENGTH_M, volume_m3: float = VOLUME_M3,
 def revolve_profile(x, f, resolution: MeshResolution = MeshResolution()) -> trimesh.Trimesh:
     """Shape (a): the profile revolved about the x axis (f is the radius); flat nose and back discs."""
     x, f = validate_profile(x, f)
-    x, f = _refine(x, f, resolution.axial_refine)
+    x, f = _refine(x, f, resolution.n_along)
     radius = np.concatenate([[0.0], f, [0.0]])
     axial = np.concatenate([[x[0]], x, [x[-1]]])
-    return _revolve(radius, axial, resolution.sections)
+    return _revolve(radius, axial, resolution.n_around)
 
 
 def _profile_outline(x, f) -> np.ndarray:
@@ -121,9 +130,9 @@ def _profile_outline(x, f) -> np.ndarray:
 
 def _extrusion(x, f, resolution: MeshResolution) -> m3d.Manifold:
     x, f = validate_profile(x, f)
-    x, f = _refine(x, f, resolution.axial_refine)
+    x, f = _refine(x, f, resolution.n_along)
     depth = f.max()
-    cs = m3d.CrossSection([_profile_outline(x, f)])
+    cs = m3d.CrossSection([_counter_clockwise(_profile_outline(x, f))])
     return m3d.Manifold.extrude(cs, 2.0 * depth).translate((0.0, 0.0, -depth))
 
 
@@ -137,7 +146,7 @@ def extrude_cylinder(x, f, resolution: MeshResolution = MeshResolution()) -> tri
     """Shape (c): the extrusion of (b) intersected with the cylinder y^2 + z^2 <= f_max^2 about x."""
     x, f = validate_profile(x, f)
     slab = _extrusion(x, f, resolution)
-    n = resolution.sections
+    n = resolution.n_around
     r = f.max() * equal_area_scale(n)
     pad = 0.01 * (x[-1] - x[0])  # cylinder overhangs both ends: no coplanar faces in the boolean
     cyl = m3d.Manifold.cylinder(x[-1] - x[0] + 2 * pad, r, r, n)
