@@ -1,0 +1,313 @@
+"""2D satellite profile: geometry, Sentman's section coefficient B and the drag function D (paper Sec. 4).
+
+Coordinates: flow (gas relative to the body) along +x, nose face at x = 0, the upper half-profile
+y = f(x) >= 0. Front nodes x_0 = 0 .. x_n = L_front carry the optimised half-heights f_0 .. f_n
+(f_0 is the flat nose face, the paper's f_1); for a tail, a straight line falling at tan(tail angle)
+joins (L_front, f_n) to (L, f_end). A section of slope m = df/dx has the inward normal
+(m, -1)/sqrt(1 + m^2), so its flow cosine is gamma = m / sqrt(1 + m^2): the nose face has gamma = 1,
+a flat section gamma = 0, the shaded tail gamma < 0 and the base face gamma = -1.
+"""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from scipy.special import erf
+
+from .atmosphere import Atmosphere
+from .constants import R_GAS
+from .errors import VleoInputError
+from .sentman import sentman_coefficient_vector
+from .surface import Surface, incident_momenta, momentum_accommodation
+
+PAPER_MOLAR_MASS_KG_MOL = 0.0174  # paper Table 3, "M"
+GAS_MODELS = ("mixture", "single")
+SQRT_PI = np.sqrt(np.pi)
+
+
+# --- gas: which speed ratios B is evaluated at --------------------------------------------------------
+@dataclass(frozen=True)
+class GasFlow:
+    """Speed ratios s_k and weights w_k (share of the dynamic pressure) at which B is summed."""
+
+    speed_ratios: np.ndarray
+    weights: np.ndarray
+    tw_over_ti: float
+    model: str
+
+    @classmethod
+    def from_atmosphere(cls, atm: Atmosphere, wall_temperature_K: float, model: str = "mixture",
+                        molar_mass_kg_mol: float = PAPER_MOLAR_MASS_KG_MOL) -> "GasFlow":
+        """mixture: every species with its own s_k, weighted by rho_k / rho (forces add per species);
+        single: one gas of molar mass M (the paper's Table 3 value M = 0.0174 kg/mol), weight 1."""
+        tw_ti = wall_temperature_K / atm.temperature_K
+        if model == "mixture":
+            return cls(np.asarray(atm.speed_ratios, float), np.asarray(atm.mass_fractions, float), tw_ti, model)
+        if model == "single":
+            if not np.isfinite(molar_mass_kg_mol) or molar_mass_kg_mol <= 0:
+                raise VleoInputError(f"molar mass must be > 0 kg/mol, got {molar_mass_kg_mol!r}")
+            v_a = np.sqrt(2.0 * R_GAS * atm.temperature_K / molar_mass_kg_mol)  # v_a = sqrt(2RT/M)
+            return cls(np.array([atm.velocity_m_s / v_a]), np.array([1.0]), tw_ti, model)
+        raise VleoInputError(f"unknown gas model {model!r} (use one of {', '.join(GAS_MODELS)})")
+
+
+# --- Sentman's B for one 2D section -------------------------------------------------------------------
+def slope_to_gamma(slope):
+    """gamma = m / sqrt(1 + m^2): cosine between the flow and the section's inward normal."""
+    slope = np.asarray(slope, dtype=float)
+    return slope / np.sqrt(1.0 + slope * slope)
+
+
+def section_B_gamma(gamma, gas: GasFlow, surface: Surface, derivative: bool = False):
+    """Paper's B (Eq. A.1 with eta = t = 0, force direction = flow direction), per unit section area,
+    summed over the gas components with their weights; sigma, sigma' per section from Appendix B.
+
+    The value comes from vleo.sentman.sentman_coefficient_vector (the one home of Eq. A.1); with
+    derivative=True also dB/dgamma (chain rule through P, Q, p_i, p_w, tau_i and Appendix B's sigma,
+    sigma'), valid for -1 < gamma < 1.
+    """
+    gamma = np.atleast_1d(np.asarray(gamma, dtype=float))
+    g2 = gamma[:, None]                                   # (sections, 1) against species (k,)
+    s = gas.speed_ratios[None, :]
+    eps = np.sqrt(np.clip(1.0 - g2 * g2, 0.0, None))
+    sig, sig_p = momentum_accommodation(surface.alpha_t, surface.g, g2, eps, s, gas.tw_over_ti)
+    n_in = np.stack([gamma, -np.sqrt(np.clip(1.0 - gamma**2, 0.0, None)), np.zeros_like(gamma)], axis=-1)
+    c = sentman_coefficient_vector(n_in[:, None, :], np.array([1.0, 0.0, 0.0]), s, sig, sig_p, gas.tw_over_ti)
+    B = c[..., 0] @ gas.weights
+    if not derivative:
+        return B
+    return B, _dB_dgamma(g2, eps, s, sig, sig_p, gas, surface) @ gas.weights
+
+
+def _dB_dgamma(g, eps, s, sig, sig_p, gas: GasFlow, surface: Surface):
+    """d/dgamma of B = sigma P (1 - gamma^2) + gamma [(2 - sigma') p_i + sigma' p_w], per species."""
+    a, gd, rt = surface.alpha_t, surface.g, np.sqrt(gas.tw_over_ti)
+    tau_i, p_i, p_w = incident_momenta(g, eps, s, gas.tw_over_ti)
+    E = np.exp(-(g * s) ** 2)
+    Q = 1.0 + erf(g * s)
+    P = g * Q + E / (s * SQRT_PI)
+    dP = Q                                                # the exp terms cancel
+    deps = -g / np.where(eps > 0, eps, np.inf)
+    dtau = deps * P + eps * dP
+    dp_i = P + g * Q + E / (s * SQRT_PI)
+    dp_w = 0.5 * rt * SQRT_PI * Q / s
+    I_i = np.sqrt(p_i**2 + tau_i**2)
+    dI_i = (p_i * dp_i + tau_i * dtau) / I_i
+    I_r = np.sqrt((1.0 - a) * I_i**2 + a * p_w**2)       # Appendix B, Eq. for I_r with I_w = p_w
+    dI_r = ((1.0 - a) * I_i * dI_i + a * p_w * dp_w) / I_r
+    R = I_r / I_i
+    dR = (dI_r - R * dI_i) / I_i
+    dsig = -(1.0 - gd) * dR
+    den = p_i - p_w
+    safe = np.abs(den) > 1e-14                            # same guard as momentum_accommodation
+    dnum = dp_i - gd * dI_r - (1.0 - gd) * (dp_i * R + p_i * dR)
+    dsig_p = np.where(safe, (dnum - sig_p * (dp_i - dp_w)) / np.where(safe, den, 1.0), 0.0)
+    N = (2.0 - sig_p) * p_i + sig_p * p_w
+    dN = -dsig_p * p_i + (2.0 - sig_p) * dp_i + dsig_p * p_w + sig_p * dp_w
+    return dsig * P * (1 - g * g) + sig * (dP * (1 - g * g) - 2 * g * P) + N + g * dN
+
+
+def section_drag_B(slope, gas: GasFlow, surface: Surface, derivative: bool = False):
+    """B of sections of slope m = df/dx (per unit area); with derivative=True also dB/dm."""
+    slope = np.atleast_1d(np.asarray(slope, dtype=float))
+    gamma = slope_to_gamma(slope)
+    if not derivative:
+        return section_B_gamma(gamma, gas, surface)
+    B, dBg = section_B_gamma(gamma, gas, surface, derivative=True)
+    return B, dBg * (1.0 + slope * slope) ** -1.5      # dgamma/dm = (1 + m^2)^(-3/2)
+
+
+def section_drag_per_length(slope, gas: GasFlow, surface: Surface):
+    """h(m) = B(m) sqrt(1 + m^2): a section's B times its length per unit x, and dh/dm."""
+    slope = np.atleast_1d(np.asarray(slope, dtype=float))
+    B, dB = section_drag_B(slope, gas, surface, derivative=True)
+    w = np.sqrt(1.0 + slope * slope)
+    return B * w, dB * w + B * slope / w
+
+
+# --- profile geometry ---------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class ProfileLayout:
+    """Where the nodes lie: n sections over the front (1 - tail) L, then the fixed-angle tail."""
+
+    n_sections: int = 40
+    length_m: float = 0.5
+    tail_pct: float = 0.0
+    tail_angle_deg: float = 8.0
+
+    def __post_init__(self):
+        if int(self.n_sections) != self.n_sections or self.n_sections < 2:
+            raise VleoInputError(f"n_sections must be an integer >= 2, got {self.n_sections!r}")
+        if not np.isfinite(self.length_m) or self.length_m <= 0:
+            raise VleoInputError(f"length must be > 0 m, got {self.length_m!r}")
+        if not np.isfinite(self.tail_pct) or not 0.0 <= self.tail_pct < 100.0:
+            raise VleoInputError(f"tail percentage must be in [0, 100), got {self.tail_pct!r}")
+        if not np.isfinite(self.tail_angle_deg) or not 0.0 < self.tail_angle_deg < 90.0:
+            raise VleoInputError(f"tail angle must be in (0, 90) deg, got {self.tail_angle_deg!r}")
+
+    @property
+    def tail_length_m(self) -> float:
+        return self.length_m * self.tail_pct / 100.0
+
+    @property
+    def front_length_m(self) -> float:
+        return self.length_m - self.tail_length_m
+
+    @property
+    def dx(self) -> float:
+        return self.front_length_m / self.n_sections
+
+    @property
+    def tail_slope(self) -> float:
+        return -np.tan(np.radians(self.tail_angle_deg))
+
+    @property
+    def tail_drop_m(self) -> float:
+        """Height lost over the tail: tan(angle) * tail length (0 without a tail)."""
+        return -self.tail_slope * self.tail_length_m
+
+    @property
+    def has_tail(self) -> bool:
+        return self.tail_length_m > 0.0
+
+    @property
+    def front_x(self) -> np.ndarray:
+        return np.linspace(0.0, self.front_length_m, self.n_sections + 1)
+
+    def full_nodes(self, f_front) -> tuple[np.ndarray, np.ndarray]:
+        """All profile nodes from the nose (0, f_0) to the end (L, f_end), the tail end included."""
+        f_front = np.asarray(f_front, dtype=float)
+        x = self.front_x
+        if not self.has_tail:
+            return x.copy(), f_front.copy()
+        return np.append(x, self.length_m), np.append(f_front, f_front[-1] - self.tail_drop_m)
+
+
+# --- the drag functions -------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class DragModel:
+    """B at the nose (gamma = 1), base (gamma = -1), a flat section and the tail; h(m) for the front."""
+
+    gas: GasFlow
+    surface: Surface
+    layout: ProfileLayout
+
+    @property
+    def B_nose(self) -> float:
+        return float(section_B_gamma(1.0, self.gas, self.surface)[0])
+
+    @property
+    def B_base(self) -> float:
+        return float(section_B_gamma(-1.0, self.gas, self.surface)[0])
+
+    @property
+    def B_flat(self) -> float:
+        return float(section_B_gamma(0.0, self.gas, self.surface)[0])
+
+    @property
+    def h_tail(self) -> float:
+        """B sqrt(1 + m^2) of the tail (shaded, gamma < 0; fixed slope, so a constant)."""
+        return float(section_drag_B(self.layout.tail_slope, self.gas, self.surface)[0]
+                     * np.sqrt(1.0 + self.layout.tail_slope**2))
+
+    def paper_D(self, f_front, gradient: bool = False):
+        """D = B f_1 + sum_i B sqrt(1 + ((f_i - f_{i-1})/dx)^2) dx  # paper Sec. 4.1, drag function D
+
+        plus, for consistency, the shaded tail section and the base face (gamma = -1) at the end;
+        both are nearly zero. Units: m (drag per unit depth of the half-profile / q). f_front: the
+        n + 1 optimised half-heights. Returns D or (D, dD/df_front).
+        """
+        lay, f = self.layout, np.asarray(f_front, dtype=float)
+        m = np.diff(f) / lay.dx
+        h, dh = section_drag_per_length(m, self.gas, self.surface)
+        f_end = f[-1] - lay.tail_drop_m
+        D = self.B_nose * f[0] + h.sum() * lay.dx + self.h_tail * lay.tail_length_m + self.B_base * f_end
+        if not gradient:
+            return float(D)
+        g = np.zeros_like(f)
+        g[0] += self.B_nose
+        g[:-1] -= dh
+        g[1:] += dh
+        g[-1] += self.B_base
+        return float(D), g
+
+    def body_D_revolved(self, f_front, gradient: bool = False):
+        """Sentman drag / q of the revolved body (shape a), m^2: each conical frustum has the section's
+        B over its lateral area pi (f_a + f_b) sqrt(dx^2 + df^2); nose and base are discs."""
+        lay, f = self.layout, np.asarray(f_front, dtype=float)
+        m = np.diff(f) / lay.dx
+        h, dh = section_drag_per_length(m, self.gas, self.surface)
+        s = f[:-1] + f[1:]
+        f_end = f[-1] - lay.tail_drop_m
+        D = (np.pi * self.B_nose * f[0] ** 2 + np.pi * lay.dx * (h * s).sum()
+             + np.pi * self.h_tail * lay.tail_length_m * (f[-1] + f_end) + np.pi * self.B_base * f_end**2)
+        if not gradient:
+            return float(D)
+        g = np.zeros_like(f)
+        g[0] += 2 * np.pi * self.B_nose * f[0]
+        g[:-1] += np.pi * (lay.dx * h - s * dh)
+        g[1:] += np.pi * (lay.dx * h + s * dh)
+        g[-1] += 2 * np.pi * self.h_tail * lay.tail_length_m + 2 * np.pi * self.B_base * f_end
+        return float(D), g
+
+    def body_D_square(self, f_front, gradient: bool = False):
+        """Sentman drag / q of the square extrusion (shape b), m^2: top and bottom are the 2D profile
+        over the depth 2 f_max, the two flat side walls (gamma = 0) carry B_flat over 2 int f dx each."""
+        lay, f = self.layout, np.asarray(f_front, dtype=float)
+        D2, g2 = self.paper_D(f, gradient=True)
+        f_end = f[-1] - lay.tail_drop_m
+        area = lay.dx * (f.sum() - 0.5 * (f[0] + f[-1])) + 0.5 * lay.tail_length_m * (f[-1] + f_end)
+        D = 4.0 * f[-1] * D2 + 4.0 * self.B_flat * area
+        if not gradient:
+            return float(D)
+        ga = np.full_like(f, lay.dx)
+        ga[0] = ga[-1] = 0.5 * lay.dx
+        ga[-1] += lay.tail_length_m
+        g = 4.0 * f[-1] * g2 + 4.0 * self.B_flat * ga
+        g[-1] += 4.0 * D2
+        return float(D), g
+
+
+# --- characteristic points and CSV --------------------------------------------------------------------
+def characteristic_points(x, f, reference_radius_m: float, tol: float = 1e-9) -> dict:
+    """The paper's points: A, where the rising profile first meets the reference outline (None if it
+    never does); B, the profile maximum (first node within tol of it); C, the end of the profile."""
+    x, f = np.asarray(x, float), np.asarray(f, float)
+    A = None
+    above = f >= reference_radius_m
+    if above.any() and not above[0]:
+        j = int(np.argmax(above))
+        t = (reference_radius_m - f[j - 1]) / (f[j] - f[j - 1])
+        A = [float(x[j - 1] + t * (x[j] - x[j - 1])), float(reference_radius_m)]
+    elif above[0]:
+        A = [0.0, float(f[0])] if np.isclose(f[0], reference_radius_m, rtol=0, atol=tol) else None
+    jb = int(np.argmax(f >= f.max() - tol))
+    return {"point_A": A, "point_B": [float(x[jb]), float(f[jb])], "point_C": [float(x[-1]), float(f[-1])]}
+
+
+def write_profile_csv(path, x, f) -> None:
+    """CSV `x_m,f_m`, one row per node from the nose (0, f_1) to the end (L, f_end)."""
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["x_m", "f_m"])
+        for xi, fi in zip(x, f):
+            w.writerow([repr(float(xi)), repr(float(fi))])
+
+
+def read_profile(csv_path) -> tuple[np.ndarray, np.ndarray]:
+    """Read a profile CSV (header `x_m,f_m`) back as (x, f) arrays."""
+    path = Path(csv_path)
+    with open(path, newline="") as fh:
+        rows = list(csv.reader(fh))
+    if not rows or [c.strip() for c in rows[0]] != ["x_m", "f_m"]:
+        raise VleoInputError(f"{path}: expected the header 'x_m,f_m'")
+    data = np.array([[float(v) for v in r] for r in rows[1:] if r], dtype=float)
+    if data.ndim != 2 or data.shape[0] < 2 or data.shape[1] != 2:
+        raise VleoInputError(f"{path}: need at least two rows of x_m,f_m")
+    x, f = data[:, 0], data[:, 1]
+    if x[0] != 0.0 or np.any(np.diff(x) <= 0) or np.any(f < 0):
+        raise VleoInputError(f"{path}: x must start at 0 and increase, f must be >= 0")
+    return x, f
