@@ -1,0 +1,68 @@
+"""`vleo optimise`: constant-volume minimum-drag profile (paper Sec. 4.1) -> CSV + JSON (+ PNG)."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from ..atmosphere import Atmosphere
+from ..errors import VleoInputError
+from ..io import read_json
+from ..optimise import OBJECTIVES, optimise_profile
+from ..profile import GAS_MODELS, PAPER_MOLAR_MASS_KG_MOL
+from ..surface import Surface
+
+
+def add_parser(sub):
+    p = sub.add_parser("optimise", help="optimise a 2D profile at constant volume (Sentman, SLSQP)",
+                       description="Minimum-drag profile of fixed length and 3D-shape volume. Writes OUT (CSV "
+                                   "x_m,f_m), OUT with .json (metadata) and, unless --no-plot, .png.")
+    p.add_argument("--shape", required=True, choices=["a", "b", "c"],
+                   help="a: revolved, b: square extrusion, c: extrusion cut by the cylinder r = f_max")
+    p.add_argument("--tail", type=float, default=0.0, help="tail share of the length in %% (0, 25, 50, 75)")
+    p.add_argument("--alpha-t", type=float, required=True, help="energy accommodation alpha_T in [0, 1]")
+    p.add_argument("--g", type=float, required=True, help="diffuse fraction g in [0, 1]")
+    p.add_argument("--wall-temperature", type=float, default=300.0, help="K (default 300)")
+    p.add_argument("--n-sections", type=int, default=40, help="linear sections of the front (default 40)")
+    p.add_argument("--volume", type=float, default=4e-3, help="m^3 (default 4e-3)")
+    p.add_argument("--length", type=float, default=0.5, help="m (default 0.5)")
+    p.add_argument("--max-radius", type=float, default=None, help="optional cap on f_max, m")
+    p.add_argument("--tail-angle", type=float, default=8.0, help="deg (default 8, the paper's refill angle)")
+    p.add_argument("--min-end-height", type=float, default=1e-3, help="smallest tail end half-height, m")
+    p.add_argument("--objective", choices=OBJECTIVES, default="paper",
+                   help="paper: the 2D drag function D (default); body: Sentman drag of the 3D body (a, b)")
+    p.add_argument("--gas-model", choices=GAS_MODELS, default="mixture",
+                   help="mixture: B summed over species (default); single: one gas of --molar-mass")
+    p.add_argument("--molar-mass", type=float, default=PAPER_MOLAR_MASS_KG_MOL, help="kg/mol for --gas-model single")
+    p.add_argument("--atmosphere", default=None, help="JSON atmosphere (as written by `vleo atmosphere --out`)")
+    p.add_argument("--no-plot", action="store_true", help="skip the PNG")
+    p.add_argument("--allow-unconverged", action="store_true",
+                   help="write the result even if SLSQP did not report success (constraints still checked)")
+    p.add_argument("--out", required=True, help="profile CSV path; .json and .png use the same stem")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    out = Path(args.out)
+    if out.suffix.lower() != ".csv":
+        raise VleoInputError(f"--out must name a .csv file, got {args.out!r}")
+    atm = Atmosphere.from_table(read_json(args.atmosphere)) if args.atmosphere else Atmosphere.paper_350km()
+    surface = Surface(args.alpha_t, args.g, args.wall_temperature)
+    res = optimise_profile(args.shape, args.tail, surface, atm, n_sections=args.n_sections,
+                           volume_m3=args.volume, length_m=args.length, max_radius_m=args.max_radius,
+                           objective=args.objective, gas_model=args.gas_model, tail_angle_deg=args.tail_angle,
+                           min_end_height_m=args.min_end_height, molar_mass_kg_mol=args.molar_mass)
+    m = res.metadata
+    if not m["feasible"]:
+        raise VleoInputError(f"optimum violates the constraints (volume error {m['volume_rel_error']:.2e}, "
+                             f"min rise {m['min_rise_m']:.2e} m); nothing written")
+    if not m["converged"] and not args.allow_unconverged:
+        print(f"vleo optimise: SLSQP did not converge ({m['message']}); nothing written "
+              "(--allow-unconverged writes it anyway)", file=sys.stderr)
+        return 3
+    paths = res.write(out, png=not args.no_plot)
+    print(f"shape {m['shape']}, tail {m['tail_pct']:g} %, alpha_T {m['alpha_t']:g}, g {m['g']:g}: "
+          f"D = {m['D']:.6g} m (reference {m['D_reference']:.6g}, {m['D_reduction_pct']:+.2f} %), "
+          f"A_ref = {m['a_ref_m2']:.4g} m^2, {m['iterations']} iterations, {m['wall_s']:.3f} s, {m['message']}")
+    print("wrote " + ", ".join(str(p) for p in paths.values()))
+    return 0
