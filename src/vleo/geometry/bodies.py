@@ -21,6 +21,7 @@ from .profile import SHAPES, validate_profile
 
 LENGTH_M = 0.5  # paper Table "Satellite body constraints"
 VOLUME_M3 = 4e-3
+SLIVER_TOLERANCE_M = 1e-8
 PAPER_REFERENCE_RADIUS_M = 0.05  # radius that reproduces the paper's A_ref = 7.9e-3 m^2 (DESIGN.md)
 
 
@@ -153,7 +154,9 @@ def extrude_cylinder(x, f, resolution: MeshResolution = MeshResolution()) -> tri
     # a half-facet twist so that a flat facet, not a vertex sticking out by (k-1) r, faces the slab walls
     # at y = +-f_max; then the cylinder's z axis is turned onto x.
     cyl = cyl.rotate((0.0, 0.0, 180.0 / n)).rotate((0.0, 90.0, 0.0)).translate((x[0] - pad, 0.0, 0.0))
-    return _to_trimesh(slab ^ cyl, axis_from_z=False)
+    # where a slab wall y = f(x) passes within nanometres of a cylinder edge the boolean leaves sliver
+    # triangles; collapsing edges shorter than 10 nm (surfaces move < 1e-8 m) removes them.
+    return _to_trimesh((slab ^ cyl).simplify(SLIVER_TOLERANCE_M), axis_from_z=False)
 
 
 def body_from_profile(x, f, shape: str, resolution: MeshResolution = MeshResolution()) -> trimesh.Trimesh:

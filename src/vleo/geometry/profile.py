@@ -63,7 +63,10 @@ def read_profile_csv(path) -> tuple[np.ndarray, np.ndarray, dict]:
     header = path.read_text().splitlines()[0].strip().replace(" ", "") if path.stat().st_size else ""
     if header != "x_m,f_m":
         raise VleoInputError(f"profile {path} must have the header 'x_m,f_m', got {header!r}")
-    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    try:
+        data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    except ValueError as exc:
+        raise VleoInputError(f"profile {path} is not a numeric 2-column CSV: {exc}") from None
     if data.shape[1] != 2:
         raise VleoInputError(f"profile {path} must have 2 columns, got {data.shape[1]}")
     meta = {}

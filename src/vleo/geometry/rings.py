@@ -214,11 +214,11 @@ def ring_design(kind: int, length_m: float = LENGTH_M, volume_m3: float = VOLUME
     return design(best)
 
 
-def trace_meridional_rays(design: RingDesign, n_rays: int = 401, max_hits: int = 200):
+def trace_meridional_rays(design: RingDesign, n_rays: int = 401, max_hits: int = 200, paths: bool = False):
     """Exact specular tracing of axial rays (+x) in the meridional plane through the bore (both walls).
 
-    Returns (y0, n_reflections, final_direction (n, 2)). Rays start just upstream at heights spread
-    evenly over (-R, R), never exactly at a corner."""
+    Returns (y0, n_reflections, final_direction (n, 2)) and, with `paths`, each ray's polyline (ending
+    at x = 1.1 L). Rays start just upstream at heights spread evenly over (-R, R), never at a corner."""
     x, r = design.contour()
     a = np.array([[x[i], s * r[i]] for s in (1.0, -1.0) for i in range(len(x) - 1)])
     b = np.array([[x[i + 1], s * r[i + 1]] for s in (1.0, -1.0) for i in range(len(x) - 1)])
@@ -228,8 +228,10 @@ def trace_meridional_rays(design: RingDesign, n_rays: int = 401, max_hits: int =
     y0 = R * ((np.arange(n_rays) + 0.5) / n_rays * 2.0 - 1.0)
     hits = np.zeros(n_rays, int)
     final = np.zeros((n_rays, 2))
+    polylines = []
     for k, y in enumerate(y0):
         p, d = np.array([-1e-3 * L, y]), np.array([1.0, 0.0])
+        pts = [p]
         for _ in range(max_hits):
             # p + t d = a + u e  (Cramer's rule per wall segment)
             den = d[1] * e[:, 0] - d[0] * e[:, 1]
@@ -244,8 +246,12 @@ def trace_meridional_rays(design: RingDesign, n_rays: int = 401, max_hits: int =
             p = p + t[j] * d
             d = d - 2.0 * (d @ normals[j]) * normals[j]
             hits[k] += 1
+            pts.append(p)
         final[k] = d
-    return y0, hits, final
+        if paths:
+            pts.append(p + d * max(1.1 * L - p[0], 0.0) / max(d[0], 1e-12))
+            polylines.append(np.array(pts))
+    return (y0, hits, final, polylines) if paths else (y0, hits, final)
 
 
 def ring_mesh(design: RingDesign, resolution: MeshResolution = MeshResolution()) -> trimesh.Trimesh:

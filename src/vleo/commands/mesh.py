@@ -1,0 +1,55 @@
+"""`vleo mesh`: one watertight body (STL in metres + JSON facts, optional PNG) from a profile file, the
+reference cylinder or a ring design."""
+
+from __future__ import annotations
+
+import json
+
+from ..geometry.bodies import LENGTH_M, VOLUME_M3, MeshResolution
+from ..geometry.build import profile_file_body, reference_body, ring_body, write_with_png
+
+
+def add_parser(sub):
+    p = sub.add_parser("mesh", help="build one 3D body (profile shape a/b/c, reference cylinder or ring)")
+    src = p.add_mutually_exclusive_group(required=True)
+    src.add_argument("--profile", help="profile CSV (x_m,f_m) from `vleo optimise`; its JSON sidecar gives the shape")
+    src.add_argument("--reference", action="store_true", help="the reference cylinder")
+    src.add_argument("--ring", type=int, choices=(1, 2, 3), help="ring design (1), (2) or (3)")
+    p.add_argument("--shape", choices=("a", "b", "c"), help="3D shape for --profile (default: from the sidecar)")
+    p.add_argument("--radius", default="constraint",
+                   help="reference radius: 'constraint' (sqrt(V/(pi L)), default), 'paper' (0.05 m) or metres")
+    p.add_argument("--length-m", type=float, default=LENGTH_M, help="body length for --reference/--ring")
+    p.add_argument("--volume-m3", type=float, default=VOLUME_M3, help="body volume for --reference/--ring")
+    p.add_argument("--mirror-angle-deg", type=float, help="ring 2: fix the mirror angle instead of optimising it")
+    p.add_argument("--tube-crossings", type=float, default=3.0, help="ring 3: ray crossings of the tube")
+    p.add_argument("--ring-objective", default="mirror_momentum", choices=("mirror_momentum", "frontal_area"),
+                   help="ring 2 design rule for the free parameter")
+    p.add_argument("--n-around", type=int, default=MeshResolution.n_around, help="facets around round sections")
+    p.add_argument("--n-along", type=int, default=MeshResolution.n_along, help="subdivisions per profile section")
+    p.add_argument("--out", required=True, help="output STL (binary, metres); the JSON goes beside it")
+    p.add_argument("--png", nargs="?", const=True, default=None,
+                   help="also render a PNG (beside the STL, or at the given path)")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    res = MeshResolution(args.n_around, args.n_along)
+    design = None
+    if args.profile:
+        mesh, info = profile_file_body(args.profile, args.shape, res)
+        title = f"shape ({info['shape']}), tail {info.get('tail_pct')} %"
+    elif args.reference:
+        mesh, info = reference_body(args.length_m, args.volume_m3, args.radius, res)
+        title = "reference cylinder"
+    else:
+        kw = {}
+        if args.ring == 2:
+            kw = {"objective": args.ring_objective, "mirror_angle_deg": args.mirror_angle_deg}
+        elif args.ring == 3:
+            kw = {"tube_crossings": args.tube_crossings}
+        mesh, info, design = ring_body(args.ring, args.length_m, args.volume_m3, res, **kw)
+        title = f"ring ({args.ring})"
+    info = write_with_png(mesh, info, args.out, args.png, title, design)
+    keys = ("body", "shape", "volume_m3", "length_m", "a_ref_m2", "area_m2", "n_faces", "watertight", "genus")
+    print(json.dumps({k: info.get(k) for k in keys}))
+    return 0
