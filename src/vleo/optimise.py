@@ -216,8 +216,11 @@ def optimise_profile(shape: str, tail_pct: float, surface, atm: Atmosphere | Non
     f_front = _z_to_f(z, dx)
     f_front = _polish_volume(shape, layout, f_front, V_t, f_n_min, max_radius_m)
     wall = time.perf_counter() - t0
-    return _build_result(shape, layout, model, f_front, V_t, res, counter["nfev"], wall, objective,
-                         max_radius_m, f_n_min, atm)
+    result = _build_result(shape, layout, model, f_front, V_t, res, counter["nfev"], wall, objective,
+                           max_radius_m, f_n_min, atm)
+    result.metadata["objective_value"] = obj_fn(f_front)
+    result.metadata["objective_start"] = obj_fn(_z_to_f(z0, dx))
+    return result
 
 
 def _polish_volume(shape, layout, f, V_t, f_n_min, max_radius_m):
