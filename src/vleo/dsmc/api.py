@@ -18,7 +18,7 @@ from .bvh import Bvh, build_bvh
 from .field import FieldSpec, FlowField
 from .injection import InjectionBox, allocate, face_fluxes
 from .mesh import as_trimesh, body_length, check_closed, projected_area
-from .tally import SurfaceTally
+from .tally import DragProfile, SurfaceTally, slice_areas
 from .trace import (N_FIELD, N_STATS, N_TRI, ST_CAP, ST_EXITED, ST_HIT_PARTICLES, ST_HITS, ST_LEAK,
                     ST_MAX_HITS, ST_MULTI, trace_chunk)
 
@@ -74,11 +74,12 @@ class DsmcResult:
     batch_drag_N: np.ndarray = dc_field(repr=False)
     surface: SurfaceTally | None = dc_field(default=None, repr=False)
     field: FlowField | None = dc_field(default=None, repr=False)
+    profile: DragProfile | None = dc_field(default=None, repr=False)
 
     def to_dict(self) -> dict:
         out = {}
         for k, v in self.__dict__.items():
-            if k in ("surface", "field", "batch_drag_N"):
+            if k in ("surface", "field", "batch_drag_N", "profile"):
                 continue
             out[k] = v.tolist() if isinstance(v, np.ndarray) else v
         out["speed_conservation"] = {
@@ -101,7 +102,7 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface, n_particles: int, seed: in
              a_ref_m2: float | None = None, threads: int | None = None, batches: int = 32,
              field: FieldSpec | None = None, progress: bool = False, moment_point=None,
              max_reflections: int = DEFAULT_MAX_REFLECTIONS, inject_faces: str = "all",
-             bvh: Bvh | None = None) -> DsmcResult:
+             bvh: Bvh | None = None, profile_bins: int = 50) -> DsmcResult:
     """Collisionless DSMC of `mesh` (trimesh.Trimesh, (vertices, faces) or a path) in the free stream `atm`
     with the PICLas Maxwell wall `surface`.
 
@@ -125,6 +126,8 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface, n_particles: int, seed: in
         raise VleoInputError(f"angle of attack must be finite, got {aoa_deg!r}")
     if max_reflections < 1:
         raise VleoInputError(f"max_reflections must be >= 1, got {max_reflections!r}")
+    if int(profile_bins) != profile_bins or profile_bins < 1:
+        raise VleoInputError(f"profile_bins must be an integer >= 1, got {profile_bins!r}")
     if inject_faces not in ("all", "upstream"):
         raise VleoInputError(f"inject_faces must be 'all' or 'upstream', got {inject_faces!r}")
     batches = int(batches)
@@ -186,6 +189,11 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface, n_particles: int, seed: in
         glo, gcell, zlo, zhi = np.zeros(2), np.ones(2), 0.0, 0.0
         s_field = np.zeros((n_slots, 1, 1, N_FIELD))
 
+    proj = tm.vertices @ u
+    prof_s0 = float(proj.min())
+    prof_edges = np.linspace(0.0, float(proj.max()) - prof_s0, int(profile_bins) + 1)
+    s_prof = np.zeros((n_slots, int(profile_bins)))
+
     old_threads = numba.get_num_threads()
     if threads is not None:
         numba.set_num_threads(int(threads))
@@ -200,7 +208,8 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface, n_particles: int, seed: in
                         moment_point, bvh.bmin, bvh.bmax, bvh.first, bvh.count, bvh.v0, bvh.v1, bvh.v2,
                         bvh.normal, nudge, int(max_reflections),
                         b_force, b_moment, b_heat, b_stats, b_dev, s_tri,
-                        field is not None, glo, gcell, zlo, zhi, s_field)
+                        field is not None, glo, gcell, zlo, zhi, s_field,
+                        u, prof_s0, float(prof_edges[1]), s_prof)
             if progress:
                 _progress(j + 1, len(edges) - 1, t_trace)
     finally:
@@ -226,6 +235,7 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface, n_particles: int, seed: in
     per_face[bvh.tri_index] = tri
     surf = SurfaceTally(tm.triangles_center, tm.face_normals, tm.area_faces, per_face[:, :3], per_face[:, 3],
                         per_face[:, 4])
+    profile = DragProfile(prof_edges, s_prof.sum(axis=0) / batches, slice_areas(tm, u, prof_edges + prof_s0))
     flow = None
     if field is not None:
         flow = FlowField.from_tally(s_field.sum(axis=0), glo, gcell, zlo, zhi, batches,
@@ -254,4 +264,4 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface, n_particles: int, seed: in
         injection={"faces": inject_faces, "box_lo_m": box.lo.tolist(), "box_hi_m": box.hi.tolist(),
                    "molecules_per_s": float(flux.sum()), "groups": int(len(ks))},
         wall_s=time.perf_counter() - t_start, trace_s=trace_s, n_triangles=n_tri,
-        batch_drag_N=drag_b, surface=surf, field=flow)
+        batch_drag_N=drag_b, surface=surf, field=flow, profile=profile)

@@ -54,22 +54,44 @@ class SurfaceTally:
                 np.savetxt(tmp, np.column_stack(list(cols.values())), delimiter=",", header=head,
                            comments="", fmt="%.9e")
 
-    def drag_profile(self, flow_dir, n_bins: int = 50):
-        """Drag force per surface area in slices along the flow: bin edges x (m, along flow_dir from the
-        nose), F_d/A (Pa) = sum of drag on the slice's triangles / their area."""
-        u = np.asarray(flow_dir, float)
-        s = self.centroids @ u
-        edges = np.linspace(s.min(), s.max(), n_bins + 1)
-        idx = np.clip(np.searchsorted(edges, s, side="right") - 1, 0, n_bins - 1)
-        drag = np.bincount(idx, self.force @ u, n_bins)
-        area = np.bincount(idx, self.areas, n_bins)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            fd_a = np.where(area > 0, drag / area, np.nan)
-        return edges - edges[0], fd_a, area
 
-    def write_profile(self, path, flow_dir, n_bins: int = 50) -> None:
-        edges, fd_a, area = self.drag_profile(flow_dir, n_bins)
+def slice_areas(mesh, flow_dir, edges) -> np.ndarray:
+    """Exact surface area of the mesh between consecutive planes s = edges[i] (s = r . flow_dir).
+
+    Per triangle with vertex coordinates s_a <= s_b <= s_c the area below s is the piecewise quadratic
+    A (s - s_a)^2 / ((s_b - s_a)(s_c - s_a)) up to s_b and A (1 - (s_c - s)^2 / ((s_c - s_a)(s_c - s_b)))
+    beyond it."""
+    s = np.sort(mesh.triangles @ np.asarray(flow_dir, float), axis=1)
+    sa, sb, sc = s[:, 0:1], s[:, 1:2], s[:, 2:3]
+    area = mesh.area_faces[:, None]
+    x = np.asarray(edges, float)[None, :]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        lower = (x - sa) ** 2 / ((sb - sa) * (sc - sa))
+        upper = 1.0 - (sc - x) ** 2 / ((sc - sa) * (sc - sb))
+    frac = np.where(x <= sa, 0.0, np.where(x >= sc, 1.0, np.where(x <= sb, lower, upper)))
+    frac = np.where(np.isfinite(frac), frac, (x >= 0.5 * (sa + sc)).astype(float))  # zero-width triangles
+    cum = (area * np.clip(frac, 0.0, 1.0)).sum(axis=0)
+    return np.diff(cum)
+
+
+@dataclass
+class DragProfile:
+    """Drag force (N) of the wall hits in slices along the flow, from the nose, and the slices' surface
+    area: F_d/A over x, the paper's force-per-area figure."""
+
+    edges_m: np.ndarray
+    drag_N: np.ndarray
+    area_m2: np.ndarray
+
+    @property
+    def fd_per_area_Pa(self) -> np.ndarray:
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.where(self.area_m2 > 0, self.drag_N / self.area_m2, np.nan)
+
+    def write(self, path) -> None:
+        e = self.edges_m
         with atomic_path(path) as tmp:
-            np.savetxt(tmp, np.column_stack([edges[:-1], edges[1:], 0.5 * (edges[:-1] + edges[1:]), fd_a, area]),
-                       delimiter=",", header="x_lo_m,x_hi_m,x_mid_m,fd_per_area_Pa,area_m2", comments="",
+            np.savetxt(tmp, np.column_stack([e[:-1], e[1:], 0.5 * (e[:-1] + e[1:]), self.drag_N, self.area_m2,
+                                             self.fd_per_area_Pa]),
+                       delimiter=",", header="x_lo_m,x_hi_m,x_mid_m,drag_N,area_m2,fd_per_area_Pa", comments="",
                        fmt="%.9e")

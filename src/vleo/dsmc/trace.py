@@ -122,16 +122,20 @@ def trace_chunk(p0, p1, seed, n_per_batch, n_batches, n_slots,
                 box_lo, box_hi, drift, masses, c_gas, c_wall, alpha_t, g, ref_point,
                 bmin, bmax, first, count, v0, v1, v2, normal, nudge, max_reflections,
                 b_force, b_moment, b_heat, b_stats, b_speed_dev, s_tri,
-                do_field, glo, gcell, zlo, zhi, s_field):
+                do_field, glo, gcell, zlo, zhi, s_field, flow_dir, prof_s0, prof_ds, s_prof):
     """Trace particles p0..p1-1 of every batch (particle p of batch b has id b * n_per_batch + p)."""
     n_groups = grp_species.shape[0]
     for s in prange(n_slots):
         stack = np.empty(64, np.int64)
         tri_t = s_tri[s]
         fld = s_field[s]
+        prof = s_prof[s]
+        n_prof = prof.shape[0]
         for b in range(s, n_batches, n_slots):
             mx = my = mz = 0.0
             heat = 0.0
+            # per-batch counters live in registers: rows of b_stats of other slots share cache lines
+            n_hitp = n_multi = n_hits = n_cap = n_leak = n_exit = max_hits = 0
             dev = b_speed_dev[b]
             for grp in range(n_groups):
                 lo_i = max(p0, grp_offset[grp])
@@ -174,14 +178,14 @@ def trace_chunk(p0, p1, seed, n_per_batch, n_batches, n_slots,
                                 te = _box_exit(px, py, pz, dx, dy, dz, box_lo, box_hi)
                                 field_segment(px, py, pz, dx, dy, dz, te, wgt / speed, vx, vy, vz,
                                               fld, glo, gcell, zlo, zhi)
-                            b_stats[b, ST_EXITED] += 1
+                            n_exit += 1
                             break
                         if do_field:
                             field_segment(px, py, pz, dx, dy, dz, t, wgt / speed, vx, vy, vz,
                                           fld, glo, gcell, zlo, zhi)
                         nx, ny, nz = normal[tri, 0], normal[tri, 1], normal[tri, 2]
                         if dx * nx + dy * ny + dz * nz >= 0.0:
-                            b_stats[b, ST_LEAK] += 1  # reached a triangle from behind: inside the body
+                            n_leak += 1  # reached a triangle from behind: inside the body
                             break
                         hx, hy, hz = px + t * dx, py + t * dy, pz + t * dz
                         rx, ry, rz, state = reflect(vx, vy, vz, nx, ny, nz, g, alpha_t, cw, state)
@@ -202,21 +206,24 @@ def trace_chunk(p0, p1, seed, n_per_batch, n_batches, n_slots,
                         tri_t[tri, 2] += jz
                         tri_t[tri, 3] += e
                         tri_t[tri, 4] += wgt
+                        # drag along the body: bin the hit by its distance from the nose along the flow
+                        ib = int((hx * flow_dir[0] + hy * flow_dir[1] + hz * flow_dir[2] - prof_s0) / prof_ds)
+                        ib = min(max(ib, 0), n_prof - 1)
+                        prof[ib] += jx * flow_dir[0] + jy * flow_dir[1] + jz * flow_dir[2]
                         hits += 1
-                        b_stats[b, ST_HITS] += 1
+                        n_hits += 1
                         if hits >= max_reflections:
-                            b_stats[b, ST_CAP] += 1
+                            n_cap += 1
                             break
                         # leave from the hit point, nudged off the wall, never re-testing this triangle
                         px, py, pz = hx + nudge * nx, hy + nudge * ny, hz + nudge * nz
                         vx, vy, vz = rx, ry, rz
                         skip = tri
                     if hits > 0:
-                        b_stats[b, ST_HIT_PARTICLES] += 1
+                        n_hitp += 1
                         if hits > 1:
-                            b_stats[b, ST_MULTI] += 1
-                        if hits > b_stats[b, ST_MAX_HITS]:
-                            b_stats[b, ST_MAX_HITS] = hits
+                            n_multi += 1
+                        max_hits = max(max_hits, hits)
                 b_force[b, k, 0] += fx
                 b_force[b, k, 1] += fy
                 b_force[b, k, 2] += fz
@@ -224,4 +231,11 @@ def trace_chunk(p0, p1, seed, n_per_batch, n_batches, n_slots,
             b_moment[b, 1] += my
             b_moment[b, 2] += mz
             b_heat[b] += heat
+            b_stats[b, ST_HIT_PARTICLES] += n_hitp
+            b_stats[b, ST_MULTI] += n_multi
+            b_stats[b, ST_HITS] += n_hits
+            b_stats[b, ST_CAP] += n_cap
+            b_stats[b, ST_LEAK] += n_leak
+            b_stats[b, ST_EXITED] += n_exit
+            b_stats[b, ST_MAX_HITS] = max(b_stats[b, ST_MAX_HITS], max_hits)
             b_speed_dev[b] = dev

@@ -1,0 +1,78 @@
+"""BVH closest hit against brute force, and watertightness: rays through vertices and edges never slip
+through the mesh."""
+
+import numpy as np
+import trimesh
+from numba import njit
+
+from vleo.dsmc.bvh import build_bvh, closest_hit
+
+
+@njit(cache=True)
+def _cast(o, d, skip, bmin, bmax, first, count, v0, v1, v2):
+    n = o.shape[0]
+    t = np.empty(n)
+    tri = np.empty(n, np.int64)
+    stack = np.empty(64, np.int64)
+    for i in range(n):
+        t[i], tri[i] = closest_hit(o[i, 0], o[i, 1], o[i, 2], d[i, 0], d[i, 1], d[i, 2], np.inf, skip,
+                                   bmin, bmax, first, count, v0, v1, v2, stack)
+    return t, tri
+
+
+def cast(bvh, o, d, skip=-1):
+    return _cast(o, d, skip, bvh.bmin, bvh.bmax, bvh.first, bvh.count, bvh.v0, bvh.v1, bvh.v2)
+
+
+def brute_force(mesh, o, d):
+    tri = mesh.triangles
+    best = np.full(len(o), np.inf)
+    for k in range(len(tri)):  # Moller-Trumbore, vectorised over rays
+        e1, e2 = tri[k, 1] - tri[k, 0], tri[k, 2] - tri[k, 0]
+        p = np.cross(d, e2)
+        det = p @ e1
+        with np.errstate(divide="ignore", invalid="ignore"):
+            inv = 1.0 / det
+            s = o - tri[k, 0]
+            u = (s * p).sum(1) * inv
+            q = np.cross(s, e1)
+            v = (d * q).sum(1) * inv
+            t = (q @ e2) * inv
+        ok = (u >= 0) & (v >= 0) & (u + v <= 1) & (t > 0) & (np.abs(det) > 1e-300)
+        best = np.where(ok & (t < best), t, best)
+    return best
+
+
+def test_closest_hit_matches_brute_force_and_tree_is_sound():
+    rng = np.random.default_rng(0)
+    mesh = trimesh.creation.icosphere(subdivisions=2, radius=1.0)
+    mesh = trimesh.util.concatenate([mesh, mesh.copy().apply_translation([2.5, 0.3, 0.0])])
+    bvh = build_bvh(mesh.vertices, mesh.faces)
+    assert sorted(bvh.tri_index) == list(range(len(mesh.faces)))
+    assert bvh.count.max() <= 4 and bvh.depth() < 40
+    o = rng.uniform(-3, 5, (3000, 3))
+    d = rng.normal(size=(3000, 3))
+    d /= np.linalg.norm(d, axis=1)[:, None]
+    t, tri = cast(bvh, o, d)
+    ref = brute_force(mesh, o, d)
+    hit = np.isfinite(ref)
+    assert np.array_equal(tri >= 0, hit)
+    assert np.allclose(t[hit], ref[hit], rtol=1e-10, atol=1e-12)
+
+
+def test_watertight_rays_through_vertices_and_edges_hit():
+    mesh = trimesh.creation.icosphere(subdivisions=3, radius=1.0)
+    bvh = build_bvh(mesh.vertices, mesh.faces)
+    targets = np.vstack([mesh.vertices, mesh.vertices[mesh.edges_unique].mean(axis=1)])
+    rng = np.random.default_rng(1)
+    # from outside towards each vertex and edge midpoint, from directions well inside the body's local cone
+    # (a ray that only grazes a convex vertex may legitimately miss)
+    out = targets + 3.0 * (targets + 0.1 * rng.normal(size=targets.shape))
+    d = targets - out
+    d /= np.linalg.norm(d, axis=1)[:, None]
+    t, tri = cast(bvh, out, d)
+    assert (tri >= 0).all()
+    # from the centre through every vertex and edge midpoint: every ray leaves through the surface
+    d = targets / np.linalg.norm(targets, axis=1)[:, None]
+    t, tri = cast(bvh, np.zeros_like(d), d)
+    assert (tri >= 0).all()

@@ -1,0 +1,50 @@
+"""Convex bodies at alpha_T = 1, any g: DSMC equals g F_diffuse + (1 - g) F_specular, Sentman's exact
+panel integral over the same mesh, within the Monte-Carlo error bar."""
+
+import numpy as np
+import pytest
+import trimesh
+
+from vleo.atmosphere import Atmosphere
+from vleo.dsmc import run_dsmc
+from vleo.sentman import mesh_forces
+from vleo.surface import Surface
+
+
+def x_cylinder(r=0.05, length=0.5, sections=32):
+    c = trimesh.creation.cylinder(radius=r, height=length, sections=sections)
+    c.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [0, 1, 0]))
+    c.apply_translation([-c.bounds[0, 0], 0, 0])
+    return c
+
+
+CASES = [
+    ("box", lambda: trimesh.creation.box([0.3, 0.2, 0.1]), 0.3, 25.0),
+    ("cylinder", x_cylinder, 0.7, 0.0),
+    ("cylinder_aoa", x_cylinder, 0.5, 10.0),
+]
+
+
+@pytest.mark.parametrize("name,make,g,aoa", CASES, ids=[c[0] for c in CASES])
+def test_convex_body_matches_sentman_panel_integral(name, make, g, aoa):
+    mesh = make()
+    atm = Atmosphere.paper_350km()
+    surface = Surface(alpha_t=1.0, g=g)
+    res = run_dsmc(mesh, atm, surface, 600_000, seed=11, aoa_deg=aoa, threads=1)
+    ref = mesh_forces(mesh, atm, surface, aoa_deg=aoa, model="maxwell")
+    assert res.drag_stderr_N < 3e-3 * res.drag_N
+    assert abs(res.drag_N - ref["drag_N"]) < 4.0 * res.drag_stderr_N
+    assert abs(res.lift_N - ref["lift_N"]) < 4.0 * res.lift_stderr_N + 1e-3 * abs(ref["lift_N"])
+    # the force vector's z component vanishes by symmetry
+    assert abs(res.force_N[2]) < 4.0 * res.force_stderr_N[2] + 1e-9 * res.drag_N
+    # Cd and CdA are drag over q A_ref and q
+    q = atm.dynamic_pressure_Pa
+    assert res.cda_m2 == pytest.approx(res.drag_N / q, rel=1e-12)
+    assert res.cd == pytest.approx(res.drag_N / (q * res.a_ref_m2), rel=1e-12)
+
+
+def test_frontal_area_of_convex_cylinder():
+    mesh = x_cylinder(sections=64)
+    res = run_dsmc(mesh, Atmosphere.paper_350km().subset(["O"]), Surface(1, 1), 2000, seed=0, threads=1, batches=2)
+    polygon = 0.5 * 64 * 0.05**2 * np.sin(2 * np.pi / 64)  # the 64-gon's area
+    assert res.a_ref_m2 == pytest.approx(polygon, rel=1e-9)

@@ -1,0 +1,27 @@
+"""Same seed -> bit-identical results for 1 and 2 threads (counter-based streams, fixed batching)."""
+
+import numpy as np
+import trimesh
+
+from vleo.atmosphere import Atmosphere
+from vleo.dsmc import FieldSpec, run_dsmc
+from vleo.surface import Surface
+
+
+def test_same_seed_same_numbers_for_one_and_two_threads():
+    ring = trimesh.creation.annulus(r_min=0.04, r_max=0.06, height=0.2, sections=32)
+    ring.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [0, 1, 0]))
+    kw = dict(seed=42, aoa_deg=5.0, batches=8, field=FieldSpec(nx=20, ny=10, margin_m=0.05))
+    atm, surface = Atmosphere.paper_350km(), Surface(0.8, 0.6)
+    one = run_dsmc(ring, atm, surface, 40_000, threads=1, **kw)
+    two = run_dsmc(ring, atm, surface, 40_000, threads=2, **kw)
+    d1, d2 = one.to_dict(), two.to_dict()
+    for key in ("drag_N", "drag_stderr_N", "lift_N", "force_N", "moment_Nm", "heat_W", "hits",
+                "species_drag_N", "max_rel_speed_change"):
+        assert d1[key] == d2[key], key
+    assert np.array_equal(one.batch_drag_N, two.batch_drag_N)
+    assert np.array_equal(one.surface.force, two.surface.force)
+    assert np.array_equal(one.profile.drag_N, two.profile.drag_N)
+    assert np.array_equal(one.field.number_density, two.field.number_density)
+    other = run_dsmc(ring, atm, surface, 40_000, threads=1, **(kw | {"seed": 43}))
+    assert other.drag_N != one.drag_N
