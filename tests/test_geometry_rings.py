@@ -1,0 +1,113 @@
+"""Ring bodies: L and V met, genus-1 watertight meshes, the two-mirror design rules and an exact specular
+ray check (with a mis-designed ring to show the check bites), the ring-2 design optimum, CLI."""
+
+import json
+
+import numpy as np
+import pytest
+
+from vleo.cli import main
+from vleo.errors import VleoInputError
+from vleo.geometry.build import ring_body
+from vleo.geometry.meshinfo import mesh_info
+from vleo.geometry.rings import (PAPER_RING2_A_REF_M2, RingDesign, ring_design, ring_mesh, throat_ratio_caught,
+                                 trace_meridional_rays)
+
+L, V = 0.5, 4e-3
+MESH_TOL = 1e-6  # float32 vertices; equal-area facets make the polygonal solid exact otherwise
+
+
+@pytest.fixture(scope="module")
+def designs():
+    return {k: ring_design(k) for k in (1, 2, 3)}
+
+
+@pytest.mark.parametrize("kind", [1, 2, 3])
+def test_ring_meets_length_volume_and_is_closed_annulus(designs, kind):
+    d = designs[kind]
+    assert d.length_m == pytest.approx(L, rel=1e-12)
+    assert d.volume_m3 == pytest.approx(V, rel=1e-9)
+    info = mesh_info(ring_mesh(d))
+    assert info["watertight"] and info["winding_consistent"] and info["genus"] == 1
+    assert info["min_face_area_m2"] > 1e-9 * info["area_m2"]
+    assert abs(info["x_min_m"]) < 1e-9
+    assert info["volume_m3"] == pytest.approx(V, rel=MESH_TOL)
+    assert info["length_m"] == pytest.approx(L, rel=MESH_TOL)
+    # the shadow of a knife-edged ring is the annulus between the rims and the throat
+    assert info["a_ref_m2"] == pytest.approx(d.a_ref_annulus_m2, rel=MESH_TOL)
+
+
+@pytest.mark.parametrize("kind,expected", [(1, 2), (2, 2), (3, 5)])
+def test_specular_axial_rays_exit_along_x(designs, kind, expected):
+    """Every axial ray meeting the bore walls leaves along +x after the designed number of reflections;
+    ring 3 (3 tube crossings) adds 3 tube reflections; rays through the throat are untouched."""
+    d = designs[kind]
+    y0, hits, final = trace_meridional_rays(d, n_rays=801)
+    bore = np.abs(y0) > d.throat_radius_m
+    assert np.all(hits[bore] == expected)
+    assert np.all(hits[~bore] == 0)
+    assert np.abs(final - [1.0, 0.0]).max() < 1e-12
+
+
+def test_design_rules_hold(designs):
+    for k in (1, 3):
+        d = designs[k]
+        assert d.throat_radius_m / d.outer_radius_m == pytest.approx(throat_ratio_caught(np.tan(d.theta)), rel=1e-12)
+    d = designs[2]
+    # rays cross the tube without touching it: (l_c + l_t) tan 2theta = R + r_t
+    assert (d.cone_length_m + d.tube_length_m) * np.tan(2 * d.theta) == pytest.approx(
+        d.outer_radius_m + d.throat_radius_m, rel=1e-9)
+    assert d.tube_length_m > 0.05 * L  # a real tubular section, not ring (1) again
+
+
+def test_ring2_is_a_local_optimum_of_the_mirror_momentum(designs):
+    d = designs[2]
+    for step in (-0.2, 0.2):
+        other = ring_design(2, mirror_angle_deg=d.mirror_angle_deg + step)
+        assert other.volume_m3 == pytest.approx(V, rel=1e-9) and other.length_m == pytest.approx(L, rel=1e-12)
+        assert other.mirror_x_momentum_m2 >= d.mirror_x_momentum_m2
+
+
+def test_mis_designed_ring_fails_the_ray_check(designs):
+    d = designs[1]
+    bad = RingDesign(1, d.mirror_angle_deg, d.outer_radius_m, 0.7 * d.throat_radius_m, 0.0)
+    y0, hits, final = trace_meridional_rays(bad)
+    bore = np.abs(y0) > bad.throat_radius_m
+    assert np.any(hits[bore] != 2) or np.abs(final - [1.0, 0.0]).max() > 1e-6
+
+
+def test_more_tube_crossings_more_reflections():
+    for c in (1, 2, 4):
+        d = ring_design(3, tube_crossings=c)
+        y0, hits, final = trace_meridional_rays(d, n_rays=201)
+        assert np.all(hits[np.abs(y0) > d.throat_radius_m] == c + 2)
+        assert d.volume_m3 == pytest.approx(V, rel=1e-9)
+
+
+def test_ring2_a_ref_compared_with_paper(designs):
+    """Reference column only: the paper's 1.13e-2 m^2 lies between our annulus and our rim disc."""
+    d = designs[2]
+    assert d.a_ref_annulus_m2 < PAPER_RING2_A_REF_M2 < d.a_ref_disc_m2
+
+
+def test_bad_ring_inputs():
+    with pytest.raises(VleoInputError, match="1, 2 or 3"):
+        ring_design(4)
+    with pytest.raises(VleoInputError, match="throat"):
+        RingDesign(2, 10.0, 0.05, 0.06, 0.1)
+    with pytest.raises(VleoInputError, match="mirror angle"):
+        ring_design(2, mirror_angle_deg=3.0)
+    with pytest.raises(VleoInputError, match="tube_crossings"):
+        ring_design(3, tube_crossings=0)
+
+
+def test_cli_ring(tmp_path, capsys):
+    out = tmp_path / "ring2.stl"
+    assert main(["mesh", "--ring", "2", "--out", str(out), "--png"]) == 0
+    info = json.loads(out.with_suffix(".json").read_text())
+    assert info["body"] == "ring2" and info["genus"] == 1 and info["watertight"]
+    assert info["ray_check"]["reflections_min"] == info["ray_check"]["reflections_max"] == 2
+    assert info["paper_a_ref_m2"] == PAPER_RING2_A_REF_M2
+    assert out.with_suffix(".png").exists()
+    mesh, info, _ = ring_body(3)
+    assert info["ray_check"]["reflections_min"] == 5
