@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import csv
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
@@ -195,19 +196,19 @@ class DragModel:
     surface: Surface
     layout: ProfileLayout
 
-    @property
+    @cached_property
     def B_nose(self) -> float:
         return float(section_B_gamma(1.0, self.gas, self.surface)[0])
 
-    @property
+    @cached_property
     def B_base(self) -> float:
         return float(section_B_gamma(-1.0, self.gas, self.surface)[0])
 
-    @property
+    @cached_property
     def B_flat(self) -> float:
         return float(section_B_gamma(0.0, self.gas, self.surface)[0])
 
-    @property
+    @cached_property
     def h_tail(self) -> float:
         """B sqrt(1 + m^2) of the tail (shaded, gamma < 0; fixed slope, so a constant)."""
         return float(section_drag_B(self.layout.tail_slope, self.gas, self.surface)[0]
