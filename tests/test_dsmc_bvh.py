@@ -8,7 +8,7 @@ from numba import njit
 from vleo.dsmc.bvh import build_bvh, closest_hit
 
 
-@njit(cache=True)
+@njit  # not cached: it inlines package kernels, and numba would not notice their changes
 def _cast(o, d, skip, bmin, bmax, first, count, v0, v1, v2):
     n = o.shape[0]
     t = np.empty(n)

@@ -16,7 +16,7 @@ from vleo.dsmc.rng import stream_key
 from vleo.surface import Surface
 
 
-@njit(cache=True)
+@njit  # not cached: it inlines package kernels, and numba would not notice their changes
 def _draw(a, n, seed):
     out = np.empty(n)
     for i in range(n):

@@ -2,6 +2,10 @@
 
 `run_dsmc` is the entry point; see docs/dsmc.md for the model and the figures."""
 
+from ._cache import refresh_numba_cache
+
+refresh_numba_cache()  # before any kernel module loads its cache
+
 from .api import DsmcResult, run_dsmc
 from .bvh import Bvh, build_bvh
 from .field import FieldSpec, FlowField, write_field_outputs

@@ -192,28 +192,35 @@ def build_bvh(vertices, faces, leaf_size: int = LEAF_SIZE) -> Bvh:
 
 
 @njit(cache=True, inline="always")
-def _slab(ox, oy, oz, ix, iy, iz, bmin, bmax, node, tmax):
-    """Entry distance of the ray into a node box, or inf when it misses within (0, tmax)."""
-    t0 = (bmin[node, 0] - ox) * ix
-    t1 = (bmax[node, 0] - ox) * ix
-    tn, tf = min(t0, t1), max(t0, t1)
-    t0 = (bmin[node, 1] - oy) * iy
-    t1 = (bmax[node, 1] - oy) * iy
-    tn, tf = max(tn, min(t0, t1)), min(tf, max(t0, t1))
-    t0 = (bmin[node, 2] - oz) * iz
-    t1 = (bmax[node, 2] - oz) * iz
-    tn, tf = max(tn, min(t0, t1)), min(tf, max(t0, t1))
-    tf = min(tf, tmax)
-    tn = max(tn, 0.0)
-    if tn <= tf:
+def _axis(o, inv, flat, lo, hi, tn, tf):
+    """Narrow (tn, tf) by one slab; a ray parallel to it (flat) stays inside iff lo <= o <= hi."""
+    if flat:
+        if o < lo or o > hi:
+            return 1.0, 0.0
+        return tn, tf
+    t0 = (lo - o) * inv
+    t1 = (hi - o) * inv
+    if t0 > t1:
+        t0, t1 = t1, t0
+    return max(tn, t0), min(tf, t1)
+
+
+@njit(cache=True, inline="always")
+def _slab(ox, oy, oz, ix, iy, iz, fx, fy, fz, bmin, bmax, node, tmax):
+    """Entry distance of the ray into a node box, or inf when it misses within [0, tmax]. The exit
+    distance is widened by a few ulps so that rounding never drops a box the ray just touches."""
+    tn, tf = _axis(ox, ix, fx, bmin[node, 0], bmax[node, 0], 0.0, tmax)
+    tn, tf = _axis(oy, iy, fy, bmin[node, 1], bmax[node, 1], tn, tf)
+    tn, tf = _axis(oz, iz, fz, bmin[node, 2], bmax[node, 2], tn, tf)
+    if tn <= tf * (1.0 + 4e-16 * 6) + 1e-300:
         return tn
     return np.inf
 
 
 @njit(cache=True, inline="always")
 def _safe_inv(x):
-    if abs(x) < 1e-300:
-        return 1e300 if x >= 0.0 else -1e300
+    if x == 0.0:
+        return 0.0  # unused: the slab test treats this axis as parallel
     return 1.0 / x
 
 
@@ -223,6 +230,7 @@ def closest_hit(ox, oy, oz, dx, dy, dz, tmax, skip, bmin, bmax, first, count, v0
     leaves from). Watertight: a ray through a shared edge or vertex hits at least one of its triangles.
     Returns (t, triangle in BVH order or -1)."""
     ix, iy, iz = _safe_inv(dx), _safe_inv(dy), _safe_inv(dz)
+    fx, fy, fz = dx == 0.0, dy == 0.0, dz == 0.0
     # ray-dependent shear of the watertight test: z along the dominant direction component
     ax, ay, az = abs(dx), abs(dy), abs(dz)
     if ax >= ay and ax >= az:
@@ -243,7 +251,7 @@ def closest_hit(ox, oy, oz, dx, dy, dz, tmax, skip, bmin, bmax, first, count, v0
     okx, oky, okz = o[kx], o[ky], o[kz]
 
     best_t, best = tmax, -1
-    if _slab(ox, oy, oz, ix, iy, iz, bmin, bmax, 0, best_t) == np.inf:
+    if _slab(ox, oy, oz, ix, iy, iz, fx, fy, fz, bmin, bmax, 0, best_t) == np.inf:
         return best_t, best
     sp = 0
     node = 0
@@ -278,8 +286,8 @@ def closest_hit(ox, oy, oz, dx, dy, dz, tmax, skip, bmin, bmax, first, count, v0
         else:
             left = first[node]
             right = left + 1
-            tl = _slab(ox, oy, oz, ix, iy, iz, bmin, bmax, left, best_t)
-            tr = _slab(ox, oy, oz, ix, iy, iz, bmin, bmax, right, best_t)
+            tl = _slab(ox, oy, oz, ix, iy, iz, fx, fy, fz, bmin, bmax, left, best_t)
+            tr = _slab(ox, oy, oz, ix, iy, iz, fx, fy, fz, bmin, bmax, right, best_t)
             if tl < np.inf:
                 if tr < np.inf:  # visit the nearer child first, keep the other
                     if tr < tl:
@@ -297,5 +305,5 @@ def closest_hit(ox, oy, oz, dx, dy, dz, tmax, skip, bmin, bmax, first, count, v0
                 return best_t, best
             sp -= 1
             node = stack[sp]
-            if _slab(ox, oy, oz, ix, iy, iz, bmin, bmax, node, best_t) < np.inf:
+            if _slab(ox, oy, oz, ix, iy, iz, fx, fy, fz, bmin, bmax, node, best_t) < np.inf:
                 break

@@ -1,0 +1,29 @@
+"""`vleo bench`: DSMC speed (particles/s, rays/s) beside trimesh + embreex casting the same rays."""
+
+from __future__ import annotations
+
+from ..errors import VleoInputError
+from ..io import write_json
+
+
+def add_parser(sub):
+    p = sub.add_parser("bench", help="benchmark the DSMC engine against Embree ray casting")
+    p.add_argument("--particles", type=int, default=1_000_000)
+    p.add_argument("--threads", type=int, default=2)
+    p.add_argument("--sphere-subdivisions", type=int, default=6, help="icosphere level (6: 81920 triangles)")
+    p.add_argument("--out", default=None, help="write the figures as JSON")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from ..dsmc.bench import markdown, run_benchmark
+
+    if args.particles < 10_000:
+        raise VleoInputError(f"--particles must be >= 10000 for a meaningful benchmark, got {args.particles}")
+    if not 1 <= args.sphere_subdivisions <= 7:
+        raise VleoInputError(f"--sphere-subdivisions must be in 1..7, got {args.sphere_subdivisions}")
+    rows = run_benchmark(args.particles, args.threads, args.sphere_subdivisions)
+    print(markdown(rows))
+    if args.out:
+        write_json(args.out, rows)
+    return 0
