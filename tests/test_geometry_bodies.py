@@ -155,3 +155,14 @@ def test_optimiser_grid_bodies_meet_constraints():
             check_body(mesh, profile_volume(prof.x, prof.f, shape), L, profile_a_ref(prof.f, shape))
             assert abs(info["volume_m3"] / V - 1) < CONTRACT, (surface, shape, tail)
             assert abs(info["length_m"] / L - 1) < CONTRACT, (surface, shape, tail)
+
+
+def test_cli_combined_three_shapes_figure(tmp_path):
+    paths = []
+    for shape in "abc":
+        x, f = synthetic_profile(shape, 25)
+        paths.append(tmp_path / f"{shape}.csv")
+        _write_profile(paths[-1], x, f, {"shape": shape, "tail_pct": 25})
+    out = tmp_path / "shapes.png"
+    assert main(["mesh", "--combined", *map(str, paths), "--out", str(out), "--n-around", "48"]) == 0
+    assert out.stat().st_size > 1000

@@ -15,6 +15,8 @@ def add_parser(sub):
     src.add_argument("--profile", help="profile CSV (x_m,f_m) from `vleo optimise`; its JSON sidecar gives the shape")
     src.add_argument("--reference", action="store_true", help="the reference cylinder")
     src.add_argument("--ring", type=int, choices=(1, 2, 3), help="ring design (1), (2) or (3)")
+    src.add_argument("--combined", nargs=3, metavar=("A_CSV", "B_CSV", "C_CSV"),
+                     help="render the three shapes (a), (b), (c) from their profiles into one PNG (--out)")
     p.add_argument("--shape", choices=("a", "b", "c"), help="3D shape for --profile (default: from the sidecar)")
     p.add_argument("--radius", default="constraint",
                    help="reference radius: 'constraint' (sqrt(V/(pi L)), default), 'paper' (0.05 m) or metres")
@@ -26,7 +28,8 @@ def add_parser(sub):
                    help="ring 2 design rule for the free parameter")
     p.add_argument("--n-around", type=int, default=MeshResolution.n_around, help="facets around round sections")
     p.add_argument("--n-along", type=int, default=MeshResolution.n_along, help="subdivisions per profile section")
-    p.add_argument("--out", required=True, help="output STL (binary, metres); the JSON goes beside it")
+    p.add_argument("--out", required=True,
+                   help="output STL (binary, metres; the JSON goes beside it), or the PNG for --combined")
     p.add_argument("--png", nargs="?", const=True, default=None,
                    help="also render a PNG (beside the STL, or at the given path)")
     p.set_defaults(func=run)
@@ -35,6 +38,13 @@ def add_parser(sub):
 def run(args) -> int:
     res = MeshResolution(args.n_around, args.n_along)
     design = None
+    if args.combined:
+        from ..geometry.render import render_shapes
+
+        labels = ("(a) rotated", "(b) extruded", "(c) overlap")
+        meshes = {lab: profile_file_body(path, shape, res)[0] for lab, path, shape in zip(labels, args.combined, "abc")}
+        print(render_shapes(meshes, args.out))
+        return 0
     if args.profile:
         mesh, info = profile_file_body(args.profile, args.shape, res)
         title = f"shape ({info['shape']}), tail {info.get('tail_pct')} %"

@@ -15,20 +15,27 @@ from ..io import atomic_path  # noqa: E402
 
 _LIGHT = np.array([-0.6, -0.5, 0.9]) / np.linalg.norm([-0.6, -0.5, 0.9])
 _BASE = np.array([0.55, 0.65, 0.85])
+_VIEW = (22.0, -58.0)  # elevation, azimuth in degrees
 
 
 def draw_mesh(ax, mesh, title: str | None = None, color=_BASE):
     """Draw `mesh` on a 3D axis with per-facet Lambert shading; equal axis scales (x is the flow)."""
-    tri = np.asarray(mesh.vertices)[np.asarray(mesh.faces)]
-    shade = 0.35 + 0.65 * np.clip(np.asarray(mesh.face_normals) @ _LIGHT, 0.0, 1.0)
+    elev, azim = np.radians(_VIEW)
+    towards_camera = np.array([np.cos(elev) * np.cos(azim), np.cos(elev) * np.sin(azim), np.sin(elev)])
+    normals = np.asarray(mesh.face_normals)
+    front = normals @ towards_camera > 0.0  # back-face culling: matplotlib's painter sort fails otherwise
+    tri = np.asarray(mesh.vertices)[np.asarray(mesh.faces)[front]]
+    light = towards_camera + _LIGHT  # a headlight raised and to the left: every visible facet is lit
+    light /= np.linalg.norm(light)
+    shade = 0.3 + 0.7 * np.clip(normals[front] @ light, 0.0, 1.0)
     colors = np.clip(shade[:, None] * np.asarray(color)[None, :], 0, 1)
-    ax.add_collection3d(Poly3DCollection(tri, facecolors=colors, edgecolors="none", linewidths=0))
+    ax.add_collection3d(Poly3DCollection(tri, facecolors=colors, edgecolors=colors, linewidths=0.2))
     lo, hi = mesh.bounds
     ax.set_xlim(lo[0], hi[0])
     ax.set_ylim(lo[1], hi[1])
     ax.set_zlim(lo[2], hi[2])
     ax.set_box_aspect(np.maximum(hi - lo, 1e-6))
-    ax.view_init(elev=22, azim=-58)
+    ax.view_init(elev=_VIEW[0], azim=_VIEW[1])
     ax.set_xlabel("x / m (flow)")
     ax.set_ylabel("y / m")
     ax.set_zlabel("z / m")
