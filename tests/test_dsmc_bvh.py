@@ -9,19 +9,20 @@ from vleo.dsmc.bvh import build_bvh, closest_hit
 
 
 @njit  # not cached: it inlines package kernels, and numba would not notice their changes
-def _cast(o, d, skip, bmin, bmax, first, count, v0, v1, v2):
+def _cast(o, d, skip, nodes, first, count, tris):
     n = o.shape[0]
     t = np.empty(n)
     tri = np.empty(n, np.int64)
     stack = np.empty(64, np.int64)
+    stack_t = np.empty(64)
     for i in range(n):
         t[i], tri[i] = closest_hit(o[i, 0], o[i, 1], o[i, 2], d[i, 0], d[i, 1], d[i, 2], np.inf, skip,
-                                   bmin, bmax, first, count, v0, v1, v2, stack)
+                                   nodes, first, count, tris, stack, stack_t)
     return t, tri
 
 
 def cast(bvh, o, d, skip=-1):
-    return _cast(o, d, skip, bvh.bmin, bvh.bmax, bvh.first, bvh.count, bvh.v0, bvh.v1, bvh.v2)
+    return _cast(o, d, skip, bvh.nodes, bvh.first, bvh.count, bvh.tris)
 
 
 def brute_force(mesh, o, d):

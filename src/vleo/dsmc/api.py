@@ -20,7 +20,7 @@ from .injection import InjectionBox, allocate, face_fluxes
 from .mesh import as_trimesh, body_length, check_closed, projected_area
 from .tally import DragProfile, SurfaceTally, slice_areas
 from .trace import (N_FIELD, N_STATS, N_TRI, ST_CAP, ST_EXITED, ST_HIT_PARTICLES, ST_HITS, ST_LEAK,
-                    ST_MAX_HITS, ST_MULTI, trace_chunk)
+                    ST_MAX_HITS, ST_MULTI, ST_RAYS, trace_chunk)
 
 MAX_SLOTS = 16  # work slots (fixed, so results do not depend on the thread count)
 N_CHUNKS = 16  # kernel calls per run (progress bar steps); fixed for the same reason
@@ -71,6 +71,7 @@ class DsmcResult:
     wall_s: float
     trace_s: float
     n_triangles: int
+    convex_shortcut: bool
     batch_drag_N: np.ndarray = dc_field(repr=False)
     surface: SurfaceTally | None = dc_field(default=None, repr=False)
     field: FlowField | None = dc_field(default=None, repr=False)
@@ -102,13 +103,15 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface, n_particles: int, seed: in
              a_ref_m2: float | None = None, threads: int | None = None, batches: int = 32,
              field: FieldSpec | None = None, progress: bool = False, moment_point=None,
              max_reflections: int = DEFAULT_MAX_REFLECTIONS, inject_faces: str = "all",
-             bvh: Bvh | None = None, profile_bins: int = 50) -> DsmcResult:
+             bvh: Bvh | None = None, profile_bins: int = 50, convex_shortcut: bool = True) -> DsmcResult:
     """Collisionless DSMC of `mesh` (trimesh.Trimesh, (vertices, faces) or a path) in the free stream `atm`
     with the PICLas Maxwell wall `surface`.
 
     n_particles: test particles in total (rounded down to a multiple of `batches`).
     moment_point: moment reference point (default: centroid of the mesh volume).
     inject_faces: "all" (correct) or "upstream" (only the face facing the flow; biased, for comparison).
+    convex_shortcut: on a convex mesh a reflected particle cannot hit the body again, so its exit ray is
+        not cast (same results, fewer rays); False casts it anyway (for tests and benchmarks).
     """
     t_start = time.perf_counter()
     tm = check_closed(as_trimesh(mesh))
@@ -168,6 +171,7 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface, n_particles: int, seed: in
         moment_point = tm.center_mass if tm.is_volume else tm.centroid
     moment_point = np.asarray(moment_point, float)
 
+    convex = bool(convex_shortcut) and bool(tm.is_convex)
     n_slots = min(batches, MAX_SLOTS)
     n_tri = len(tm.faces)
     n_species = len(atm.species)
@@ -205,8 +209,8 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface, n_particles: int, seed: in
             trace_chunk(int(edges[j]), int(edges[j + 1]), np.uint64(seed), n_per_batch, batches, n_slots,
                         ks.astype(np.int64), fs.astype(np.int64), grp_offset, grp_weight,
                         box.lo, box.hi, drift, masses, c_gas, c_wall, float(surface.alpha_t), float(surface.g),
-                        moment_point, bvh.bmin, bvh.bmax, bvh.first, bvh.count, bvh.v0, bvh.v1, bvh.v2,
-                        bvh.normal, nudge, int(max_reflections),
+                        moment_point, bvh.nodes, bvh.first, bvh.count, bvh.tris,
+                        bvh.normal, bool(convex), nudge, int(max_reflections),
                         b_force, b_moment, b_heat, b_stats, b_dev, s_tri,
                         field is not None, glo, gcell, zlo, zhi, s_field,
                         u, prof_s0, float(prof_edges[1]), s_prof)
@@ -256,11 +260,13 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface, n_particles: int, seed: in
               "hits_per_hitting_particle": float(stats[ST_HITS] / max(hit_particles, 1)),
               "hitting_fraction": hit_particles / n_total,
               "multiple_reflection_fraction": float(stats[ST_MULTI] / max(hit_particles, 1)),
-              "max_hits": int(b_stats[:, ST_MAX_HITS].max()), "total_hits": int(stats[ST_HITS])},
+              "max_hits": int(b_stats[:, ST_MAX_HITS].max()), "total_hits": int(stats[ST_HITS]),
+              "rays_cast": int(stats[ST_RAYS])},
         reflection_cap=int(max_reflections), reflection_cap_hits=int(stats[ST_CAP]),
         leaked_particles=int(stats[ST_LEAK]),
         lost_particles=int(n_total - stats[ST_EXITED] - stats[ST_CAP] - stats[ST_LEAK]),
         max_rel_speed_change=float(b_dev.max()),
+        convex_shortcut=convex,
         injection={"faces": inject_faces, "box_lo_m": box.lo.tolist(), "box_hi_m": box.hi.tolist(),
                    "molecules_per_s": float(flux.sum()), "groups": int(len(ks))},
         wall_s=time.perf_counter() - t_start, trace_s=trace_s, n_triangles=n_tri,

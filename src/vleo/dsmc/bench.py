@@ -59,13 +59,14 @@ def _injection_rays(n, seed, grp_species, grp_offset, grp_face, box_lo, box_hi, 
 
 
 @njit(cache=True, parallel=True)
-def _cast_all(o, d, bmin, bmax, first, count, v0, v1, v2):
+def _cast_all(o, d, nodes, first, count, tris):
     n = o.shape[0]
     hit = np.empty(n, np.int64)
     for i in prange(n):
         stack = np.empty(64, np.int64)
+        stack_t = np.empty(64)
         _, hit[i] = closest_hit(o[i, 0], o[i, 1], o[i, 2], d[i, 0], d[i, 1], d[i, 2], np.inf, -1,
-                                bmin, bmax, first, count, v0, v1, v2, stack)
+                                nodes, first, count, tris, stack, stack_t)
     return hit
 
 
@@ -89,14 +90,16 @@ def bench_mesh(name, mesh, n_particles: int, threads: int, surface: Surface, rep
         res = run_dsmc(mesh, atm, surface, n_particles, seed=r, threads=threads, bvh=bvh)
         if best is None or res.trace_s < best.trace_s:
             best = res
+    # the rays the physics needs: each particle's first flight and one flight after every reflection
+    # (the convex shortcut skips casting the last ones; `rays_cast` says how many were cast)
     rays = best.n_particles + best.hits["total_hits"] - best.reflection_cap_hits - best.leaked_particles
     o, d = injection_rays(mesh, atm, rays, seed=1)
     old = numba.get_num_threads()
     numba.set_num_threads(threads)
     try:
-        _cast_all(o[:1000], d[:1000], bvh.bmin, bvh.bmax, bvh.first, bvh.count, bvh.v0, bvh.v1, bvh.v2)
+        _cast_all(o[:1000], d[:1000], bvh.nodes, bvh.first, bvh.count, bvh.tris)
         t0 = time.perf_counter()
-        own_hit = _cast_all(o, d, bvh.bmin, bvh.bmax, bvh.first, bvh.count, bvh.v0, bvh.v1, bvh.v2)
+        own_hit = _cast_all(o, d, bvh.nodes, bvh.first, bvh.count, bvh.tris)
         own_s = time.perf_counter() - t0
     finally:
         numba.set_num_threads(old)
@@ -118,7 +121,8 @@ def bench_mesh(name, mesh, n_particles: int, threads: int, surface: Surface, rep
         "mesh": name, "triangles": len(mesh.faces), "bvh_nodes": bvh.n_nodes, "bvh_depth": bvh.depth(),
         "threads": threads, "particles": best.n_particles, "rays": int(rays),
         "dsmc_s": best.trace_s, "dsmc_particles_per_s": best.n_particles / best.trace_s,
-        "dsmc_rays_per_s": rays / best.trace_s,
+        "dsmc_rays_per_s": rays / best.trace_s, "rays_cast": best.hits["rays_cast"],
+        "convex_shortcut": best.convex_shortcut,
         "bvh_cast_s": own_s, "bvh_rays_per_s": rays / own_s,
         "hit_fraction_first_rays": float((own_hit >= 0).mean()),
         "hits_per_particle": best.hits["hits_per_particle"],

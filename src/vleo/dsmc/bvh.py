@@ -11,6 +11,7 @@ from numba import njit
 LEAF_SIZE = 4  # triangles per leaf: the split continues while a node holds more
 _NBINS = 16  # SAH bins per axis
 _STACK = 64  # traversal stack depth (a balanced tree over 1e9 triangles needs ~30)
+STACK_SIZE = _STACK
 
 
 @dataclass
@@ -28,6 +29,8 @@ class Bvh:
     v2: np.ndarray
     normal: np.ndarray
     tri_index: np.ndarray
+    nodes: np.ndarray  # (M, 6) packed boxes, lo xyz then hi xyz: one cache line per node
+    tris: np.ndarray  # (T, 9) packed vertices v0, v1, v2 in BVH order
 
     @property
     def n_nodes(self) -> int:
@@ -188,7 +191,8 @@ def build_bvh(vertices, faces, leaf_size: int = LEAF_SIZE) -> Bvh:
     norm = np.linalg.norm(cross, axis=1)
     normal = cross / np.where(norm > 0, norm, 1.0)[:, None]
     c = np.ascontiguousarray
-    return Bvh(bmin, bmax, first, count, c(tri[:, 0]), c(tri[:, 1]), c(tri[:, 2]), c(normal), order)
+    return Bvh(bmin, bmax, first, count, c(tri[:, 0]), c(tri[:, 1]), c(tri[:, 2]), c(normal), order,
+               c(np.hstack([bmin, bmax])), c(tri.reshape(-1, 9)))
 
 
 @njit(cache=True, inline="always")
@@ -206,13 +210,13 @@ def _axis(o, inv, flat, lo, hi, tn, tf):
 
 
 @njit(cache=True, inline="always")
-def _slab(ox, oy, oz, ix, iy, iz, fx, fy, fz, bmin, bmax, node, tmax):
+def _slab(ox, oy, oz, ix, iy, iz, fx, fy, fz, nodes, node, tmax):
     """Entry distance of the ray into a node box, or inf when it misses within [0, tmax]. The exit
     distance is widened by a few ulps so that rounding never drops a box the ray just touches."""
-    tn, tf = _axis(ox, ix, fx, bmin[node, 0], bmax[node, 0], 0.0, tmax)
-    tn, tf = _axis(oy, iy, fy, bmin[node, 1], bmax[node, 1], tn, tf)
-    tn, tf = _axis(oz, iz, fz, bmin[node, 2], bmax[node, 2], tn, tf)
-    if tn <= tf * (1.0 + 4e-16 * 6) + 1e-300:
+    tn, tf = _axis(ox, ix, fx, nodes[node, 0], nodes[node, 3], 0.0, tmax)
+    tn, tf = _axis(oy, iy, fy, nodes[node, 1], nodes[node, 4], tn, tf)
+    tn, tf = _axis(oz, iz, fz, nodes[node, 2], nodes[node, 5], tn, tf)
+    if tn <= tf * (1.0 + 2.4e-15) + 1e-300:
         return tn
     return np.inf
 
@@ -225,10 +229,11 @@ def _safe_inv(x):
 
 
 @njit(cache=True)
-def closest_hit(ox, oy, oz, dx, dy, dz, tmax, skip, bmin, bmax, first, count, v0, v1, v2, stack):
+def closest_hit(ox, oy, oz, dx, dy, dz, tmax, skip, nodes, first, count, tris, stack, stack_t):
     """Nearest triangle hit by the ray o + t d, 0 < t < tmax, ignoring triangle `skip` (the one the ray
     leaves from). Watertight: a ray through a shared edge or vertex hits at least one of its triangles.
-    Returns (t, triangle in BVH order or -1)."""
+    nodes: (M, 6) boxes (lo xyz, hi xyz); tris: (T, 9) vertices in BVH order; stack, stack_t: scratch
+    (node ids and their entry distances). Returns (t, triangle in BVH order or -1)."""
     ix, iy, iz = _safe_inv(dx), _safe_inv(dy), _safe_inv(dz)
     fx, fy, fz = dx == 0.0, dy == 0.0, dz == 0.0
     # ray-dependent shear of the watertight test: z along the dominant direction component
@@ -251,7 +256,7 @@ def closest_hit(ox, oy, oz, dx, dy, dz, tmax, skip, bmin, bmax, first, count, v0
     okx, oky, okz = o[kx], o[ky], o[kz]
 
     best_t, best = tmax, -1
-    if _slab(ox, oy, oz, ix, iy, iz, fx, fy, fz, bmin, bmax, 0, best_t) == np.inf:
+    if _slab(ox, oy, oz, ix, iy, iz, fx, fy, fz, nodes, 0, best_t) == np.inf:
         return best_t, best
     sp = 0
     node = 0
@@ -262,15 +267,15 @@ def closest_hit(ox, oy, oz, dx, dy, dz, tmax, skip, bmin, bmax, first, count, v0
             for tri in range(f, f + c):
                 if tri == skip:
                     continue
-                a_z = v0[tri, kz] - okz
-                b_z = v1[tri, kz] - okz
-                c_z = v2[tri, kz] - okz
-                a_x = v0[tri, kx] - okx - sx * a_z
-                a_y = v0[tri, ky] - oky - sy * a_z
-                b_x = v1[tri, kx] - okx - sx * b_z
-                b_y = v1[tri, ky] - oky - sy * b_z
-                c_x = v2[tri, kx] - okx - sx * c_z
-                c_y = v2[tri, ky] - oky - sy * c_z
+                a_z = tris[tri, kz] - okz
+                b_z = tris[tri, 3 + kz] - okz
+                c_z = tris[tri, 6 + kz] - okz
+                a_x = tris[tri, kx] - okx - sx * a_z
+                a_y = tris[tri, ky] - oky - sy * a_z
+                b_x = tris[tri, 3 + kx] - okx - sx * b_z
+                b_y = tris[tri, 3 + ky] - oky - sy * b_z
+                c_x = tris[tri, 6 + kx] - okx - sx * c_z
+                c_y = tris[tri, 6 + ky] - oky - sy * c_z
                 u = c_x * b_y - c_y * b_x
                 v = a_x * c_y - a_y * c_x
                 w = b_x * a_y - b_y * a_x
@@ -279,20 +284,21 @@ def closest_hit(ox, oy, oz, dx, dy, dz, tmax, skip, bmin, bmax, first, count, v0
                 det = u + v + w
                 if det == 0.0:
                     continue
-                tt = (u * a_z + v * b_z + w * c_z) * sz
-                t = tt / det
+                t = (u * a_z + v * b_z + w * c_z) * sz / det
                 if t > 0.0 and t < best_t:
                     best_t, best = t, tri
         else:
             left = first[node]
             right = left + 1
-            tl = _slab(ox, oy, oz, ix, iy, iz, fx, fy, fz, bmin, bmax, left, best_t)
-            tr = _slab(ox, oy, oz, ix, iy, iz, fx, fy, fz, bmin, bmax, right, best_t)
+            tl = _slab(ox, oy, oz, ix, iy, iz, fx, fy, fz, nodes, left, best_t)
+            tr = _slab(ox, oy, oz, ix, iy, iz, fx, fy, fz, nodes, right, best_t)
             if tl < np.inf:
-                if tr < np.inf:  # visit the nearer child first, keep the other
+                if tr < np.inf:  # visit the nearer child first, keep the other with its entry distance
                     if tr < tl:
                         left, right = right, left
+                        tl, tr = tr, tl
                     stack[sp] = right
+                    stack_t[sp] = tr
                     sp += 1
                 node = left
                 continue
@@ -304,6 +310,6 @@ def closest_hit(ox, oy, oz, dx, dy, dz, tmax, skip, bmin, bmax, first, count, v0
             if sp == 0:
                 return best_t, best
             sp -= 1
-            node = stack[sp]
-            if _slab(ox, oy, oz, ix, iy, iz, fx, fy, fz, bmin, bmax, node, best_t) < np.inf:
+            if stack_t[sp] <= best_t:
+                node = stack[sp]
                 break

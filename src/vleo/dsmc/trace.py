@@ -13,8 +13,8 @@ from .rng import next_uniform, stream_key
 from .wall import reflect
 
 # columns of the per-batch integer statistics
-ST_HIT_PARTICLES, ST_MULTI, ST_HITS, ST_CAP, ST_LEAK, ST_EXITED, ST_MAX_HITS = range(7)
-N_STATS = 7
+ST_HIT_PARTICLES, ST_MULTI, ST_HITS, ST_CAP, ST_LEAK, ST_EXITED, ST_MAX_HITS, ST_RAYS = range(8)
+N_STATS = 8
 # columns of the per-triangle tallies: impulse rate on the body (3), energy rate into the wall, hit rate
 N_TRI = 5
 # field channels: number density (time-weighted), and time-weighted velocity components
@@ -120,13 +120,14 @@ def field_segment(px, py, pz, dx, dy, dz, t_end, dwell_per_m, vx, vy, vz, fld, g
 def trace_chunk(p0, p1, seed, n_per_batch, n_batches, n_slots,
                 grp_species, grp_face, grp_offset, grp_weight,
                 box_lo, box_hi, drift, masses, c_gas, c_wall, alpha_t, g, ref_point,
-                bmin, bmax, first, count, v0, v1, v2, normal, nudge, max_reflections,
+                nodes, first, count, tris, normal, convex, nudge, max_reflections,
                 b_force, b_moment, b_heat, b_stats, b_speed_dev, s_tri,
                 do_field, glo, gcell, zlo, zhi, s_field, flow_dir, prof_s0, prof_ds, s_prof):
     """Trace particles p0..p1-1 of every batch (particle p of batch b has id b * n_per_batch + p)."""
     n_groups = grp_species.shape[0]
     for s in prange(n_slots):
         stack = np.empty(64, np.int64)
+        stack_t = np.empty(64)
         tri_t = s_tri[s]
         fld = s_field[s]
         prof = s_prof[s]
@@ -135,7 +136,7 @@ def trace_chunk(p0, p1, seed, n_per_batch, n_batches, n_slots,
             mx = my = mz = 0.0
             heat = 0.0
             # per-batch counters live in registers: rows of b_stats of other slots share cache lines
-            n_hitp = n_multi = n_hits = n_cap = n_leak = n_exit = max_hits = 0
+            n_hitp = n_multi = n_hits = n_cap = n_leak = n_exit = max_hits = n_rays = 0
             dev = b_speed_dev[b]
             for grp in range(n_groups):
                 lo_i = max(p0, grp_offset[grp])
@@ -171,8 +172,13 @@ def trace_chunk(p0, p1, seed, n_per_batch, n_batches, n_slots,
                         v2s = vx * vx + vy * vy + vz * vz
                         speed = np.sqrt(v2s)
                         dx, dy, dz = vx / speed, vy / speed, vz / speed
-                        t, tri = closest_hit(px, py, pz, dx, dy, dz, np.inf, skip,
-                                             bmin, bmax, first, count, v0, v1, v2, stack)
+                        if convex and hits > 0:
+                            tri = -1  # leaving a convex body: no further hit is possible
+                            t = np.inf
+                        else:
+                            t, tri = closest_hit(px, py, pz, dx, dy, dz, np.inf, skip,
+                                                 nodes, first, count, tris, stack, stack_t)
+                            n_rays += 1
                         if tri < 0:
                             if do_field:
                                 te = _box_exit(px, py, pz, dx, dy, dz, box_lo, box_hi)
@@ -237,5 +243,6 @@ def trace_chunk(p0, p1, seed, n_per_batch, n_batches, n_slots,
             b_stats[b, ST_CAP] += n_cap
             b_stats[b, ST_LEAK] += n_leak
             b_stats[b, ST_EXITED] += n_exit
+            b_stats[b, ST_RAYS] += n_rays
             b_stats[b, ST_MAX_HITS] = max(b_stats[b, ST_MAX_HITS], max_hits)
             b_speed_dev[b] = dev
