@@ -76,7 +76,7 @@ def test_drag_function_gradients(tail):
     lay = ProfileLayout(12, L, tail)
     model = DragModel(_gas(), Surface(0.8, 0.8), lay)
     f = _random_front(12, 1, lay)
-    for fun in (model.paper_D, model.body_D_revolved, model.body_D_square):
+    for fun in (model.paper_D, model.body_D_revolved, model.body_D_square, model.body_D_cut):
         _, g = fun(f, gradient=True)
         np.testing.assert_allclose(g, _fd(fun, f), rtol=1e-5, atol=1e-7 * np.abs(g).max())
 
@@ -109,6 +109,13 @@ def test_reference_cylinder_D_closed_form():
     assert np.pi * r * r * L == pytest.approx(V)
     expected = model.B_nose * r + model.B_flat * L + model.B_base * r
     assert model.paper_D(np.full(11, r)) == pytest.approx(expected, rel=1e-13)
+    # the same cylinder as a body: discs B(+-1) pi r^2 and the grazing wall B(0) 2 pi r L, for shapes a and c
+    body = (model.B_nose + model.B_base) * np.pi * r * r + model.B_flat * 2 * np.pi * r * L
+    assert model.body_D_revolved(np.full(11, r)) == pytest.approx(body, rel=1e-13)
+    assert model.body_D_cut(np.full(11, r)) == pytest.approx(body, rel=1e-12)
+    rb = reference_radius("b", V, L)                     # square bar: 4 faces of 2 rb x L
+    square = (model.B_nose + model.B_base) * 4 * rb * rb + model.B_flat * 8 * rb * L
+    assert model.body_D_square(np.full(11, rb)) == pytest.approx(square, rel=1e-13)
 
 
 def test_revolved_body_drag_equals_sentman_on_a_mesh():
@@ -201,13 +208,14 @@ def test_convergence_in_n(shape):
     assert m2["a_ref_m2"] == pytest.approx(m1["a_ref_m2"], rel=1e-3)
 
 
-def test_body_objective_lowers_the_body_drag():
-    p = optimise_profile("a", 0, 0.95, ATM, n_sections=20).metadata
-    b = optimise_profile("a", 0, 0.95, ATM, n_sections=20, objective="body").metadata
-    assert b["converged"] and b["D_body_m2"] <= p["D_body_m2"]
-    assert p["D"] <= b["D"]
-    with pytest.raises(VleoInputError, match="body"):
-        optimise_profile("c", 0, 0.95, ATM, objective="body")
+@pytest.mark.parametrize("shape", ["a", "b", "c"])
+def test_body_objective_lowers_the_body_drag(shape):
+    """Each optimum is best in its own measure: body drag for objective='body', D for 'paper'."""
+    p = optimise_profile(shape, 25, 0.8, ATM, n_sections=20).metadata
+    b = optimise_profile(shape, 25, 0.8, ATM, n_sections=20, objective="body").metadata
+    assert b["converged"] and abs(b["volume_m3"] / V - 1) <= 1e-6
+    assert b["D_body_m2"] <= p["D_body_m2"] * (1 + 1e-9)
+    assert p["D"] <= b["D"] * (1 + 1e-9)
 
 
 def test_max_radius_is_respected():

@@ -30,6 +30,7 @@ from .volume import SHAPES, profile_area, projected_area, volume_cut, volume_rev
 OBJECTIVES = ("paper", "body")
 VOLUME_RTOL = 1e-6                 # acceptance: volume equality, relative
 CONSTRAINT_ATOL = 1e-9             # acceptance: convexity / non-shading, absolute on f differences
+OBJECTIVE_SCALE = 1.0
 
 
 # --- volume of a front profile (tail included), gradient with respect to the front nodes -------------
@@ -117,7 +118,7 @@ def optimise_profile(shape: str, tail_pct: float, surface, atm: Atmosphere | Non
     shape: 'a' revolved, 'b' square extrusion, 'c' extrusion cut by the cylinder r = f_max.
     tail_pct: 0, 25, 50, 75 (any value in [0, 100)): rear share of L that is the fixed 8-deg tail.
     surface: vleo.surface.Surface (alpha_T, g, wall temperature), or alpha_T = g as one number.
-    objective: 'paper' (the 2D drag function D) or 'body' (the Sentman drag of the 3D body: a, b).
+    objective: 'paper' (the 2D drag function D) or 'body' (the Sentman drag of the 3D body).
     gas_model: 'mixture' (B summed over the species) or 'single' (one gas of molar_mass_kg_mol).
     f_start: optional n + 1 front heights to start from (default: the reference outline, see above).
     Raises VleoInputError for bad or infeasible requests (naming the values).
@@ -129,8 +130,6 @@ def optimise_profile(shape: str, tail_pct: float, surface, atm: Atmosphere | Non
         raise VleoInputError(f"unknown shape {shape!r} (use a, b or c)")
     if objective not in OBJECTIVES:
         raise VleoInputError(f"unknown objective {objective!r} (use {', '.join(OBJECTIVES)})")
-    if objective == "body" and shape == "c":
-        raise VleoInputError("objective 'body' is implemented for shapes a and b only, got shape 'c'")
     if gas_model not in GAS_MODELS:
         raise VleoInputError(f"unknown gas model {gas_model!r} (use {', '.join(GAS_MODELS)})")
     if not np.isfinite(volume_m3) or volume_m3 <= 0:
@@ -164,6 +163,12 @@ def optimise_profile(shape: str, tail_pct: float, surface, atm: Atmosphere | Non
                 f"maximum radius {max_radius_m:g} m is too small for the volume {V_t:.4g} m^3: shape {shape} "
                 f"with a {tail_pct:g} % tail holds at most {V_max:.4g} m^3 over L = {length_m:g} m")
 
+    if f_start is None and objective == "body":
+        # start from the paper-objective optimum: for shape (c) the reference outline is a stationary
+        # point of the body drag (the cut's area changes only as (r - f)^1.5), and elsewhere it helps too
+        f_start = optimise_profile(shape, tail_pct, surface, atm, n_sections, volume_m3, length_m, max_radius_m,
+                                   "paper", gas_model, tail_angle_deg, min_end_height_m, molar_mass_kg_mol,
+                                   ftol, maxiter).f[: n + 1]
     # start: the reference outline (flat front) at the height holding the volume, else a ramp
     def vol_flat(c):
         return front_volume(shape, layout, np.full(n + 1, c))[0] - V_t
@@ -186,8 +191,9 @@ def optimise_profile(shape: str, tail_pct: float, surface, atm: Atmosphere | Non
     z0 = _f_to_z(f_start, dx)
     z0 = np.maximum(z0, 0.0)
 
-    obj_fn = {"paper": model.paper_D, "body": {"a": model.body_D_revolved, "b": model.body_D_square}.get(shape)}[objective]
-    scale = 1.0 / obj_fn(np.full(n + 1, reference_radius(shape, V_t, length_m)))
+    obj_fn = {"paper": model.paper_D, "body": {"a": model.body_D_revolved, "b": model.body_D_square,
+                                                "c": model.body_D_cut}[shape]}[objective]
+    scale = OBJECTIVE_SCALE / obj_fn(np.full(n + 1, reference_radius(shape, V_t, length_m)))
     counter = {"nfev": 0}
 
     def fun(z):
@@ -264,7 +270,8 @@ def _build_result(shape, layout, model, f_front, V_t, res, nfev, wall, objective
                 and (not layout.has_tail or f[-1] >= f_n_min - layout.tail_drop_m - CONSTRAINT_ATOL)
                 and (max_radius_m is None or f_front[-1] <= max_radius_m * (1 + 1e-12)))
     body = {"a": (model.body_D_revolved, ref_model.body_D_revolved),
-            "b": (model.body_D_square, ref_model.body_D_square)}.get(shape)
+            "b": (model.body_D_square, ref_model.body_D_square),
+            "c": (model.body_D_cut, ref_model.body_D_cut)}[shape]
     q = atm.dynamic_pressure_Pa
     meta = {
         "shape": shape, "tail_pct": layout.tail_pct, "alpha_t": model.surface.alpha_t, "g": model.surface.g,
@@ -284,11 +291,10 @@ def _build_result(shape, layout, model, f_front, V_t, res, nfev, wall, objective
         "gas_model": model.gas.model, "max_radius_m": max_radius_m,
         **characteristic_points(x, f, r_ref), **chk,
     }
-    if body is not None:
-        Db, Db_ref = body[0](f_front), body[1](f_ref)
-        meta.update({"D_body_m2": Db, "D_body_reference_m2": Db_ref,
-                     "D_body_reduction_pct": 100.0 * (1.0 - Db / Db_ref),
-                     "cd_body": Db / projected_area(shape, f_front[-1]), "drag_body_N": q * Db})
+    Db, Db_ref = body[0](f_front), body[1](f_ref)
+    meta.update({"D_body_m2": Db, "D_body_reference_m2": Db_ref,
+                 "D_body_reduction_pct": 100.0 * (1.0 - Db / Db_ref),
+                 "cd_body": Db / projected_area(shape, f_front[-1]), "drag_body_N": q * Db})
     if model.gas.model == "single":
         meta["gas_speed_ratio"] = float(model.gas.speed_ratios[0])
     return ProfileResult(x=x, f=f, metadata=meta)

@@ -272,6 +272,41 @@ class DragModel:
         return float(D), g
 
 
+    def body_D_cut(self, f_front, gradient: bool = False):
+        """Sentman drag / q of shape (c), the extrusion cut by the cylinder r = f_max, m^2: per section the
+        two flat faces |y| = f (width 4 sqrt(r^2 - f^2), B(m)) and the cylinder arcs (4 r asin(f/r),
+        grazing, B(0)), written as (h(m) - B(0)) M + B(0) P with M the faces' and P the whole perimeter's
+        section mean (vleo.volume.cut_section_means); nose and base faces are the cross-sections A(f)."""
+        from .volume import cut_cross_section, cut_section_means
+
+        lay, f = self.layout, np.asarray(f_front, dtype=float)
+        r, Bf = float(f[-1]), self.B_flat
+        m = np.diff(f) / lay.dx
+        h, dh = section_drag_per_length(m, self.gas, self.surface)
+        M, Ma, Mb, Mr, P, Pa, Pb, Pr = cut_section_means(f[:-1], f[1:], r)
+        f_end = f[-1] - lay.tail_drop_m
+        A0, A_end = cut_cross_section(f[0], r), cut_cross_section(f_end, r)
+        D = self.B_nose * A0 + self.B_base * A_end + lay.dx * np.sum((h - Bf) * M + Bf * P)
+        if lay.has_tail:
+            tM, tMa, tMb, tMr, tP, tPa, tPb, tPr = (float(v[0]) for v in
+                                                   cut_section_means(np.array([r]), np.array([f_end]), r))
+            D += lay.tail_length_m * ((self.h_tail - Bf) * tM + Bf * tP)
+        if not gradient:
+            return float(D)
+        g = np.zeros_like(f)
+        root0 = np.sqrt(max(r * r - min(f[0], r) ** 2, 0.0))
+        g[0] += self.B_nose * 4.0 * root0
+        g[-1] += self.B_nose * 4.0 * r * np.arcsin(min(f[0] / r, 1.0))
+        re = np.sqrt(max(r * r - min(f_end, r) ** 2, 0.0))
+        g[-1] += self.B_base * (4.0 * re + 4.0 * r * np.arcsin(min(f_end / r, 1.0)))
+        g[:-1] += lay.dx * ((h - Bf) * Ma + Bf * Pa) - dh * M
+        g[1:] += lay.dx * ((h - Bf) * Mb + Bf * Pb) + dh * M
+        g[-1] += lay.dx * np.sum((h - Bf) * Mr + Bf * Pr)
+        if lay.has_tail:
+            g[-1] += lay.tail_length_m * ((self.h_tail - Bf) * (tMa + tMb + tMr) + Bf * (tPa + tPb + tPr))
+        return float(D), g
+
+
 # --- characteristic points and CSV --------------------------------------------------------------------
 def characteristic_points(x, f, reference_radius_m: float, tol: float = 1e-9) -> dict:
     """The paper's points: A, where the rising profile first meets the reference outline (None if it

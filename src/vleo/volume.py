@@ -59,13 +59,13 @@ def cut_cross_section(f, radius):
     f > r is clipped to r (the whole disc); f < 0, met only by infeasible trial points, continues oddly.
     """
     f = np.clip(np.asarray(f, float), -radius, radius)
-    return 2.0 * radius**2 * np.arcsin(f / radius) + 2.0 * f * np.sqrt(radius**2 - f * f)
+    return 2.0 * radius * radius * np.arcsin(f / radius) + 2.0 * f * np.sqrt(np.maximum(radius * radius - f * f, 0.0))
 
 
 def _cut_antiderivatives(f, r):
     """G(f) = int_0^f A df and H(f) = int_0^f dA/dr df (dA/df = 4 sqrt(r^2 - f^2), dA/dr = 4 r asin(f/r))."""
     fc = np.clip(f, -r, r)
-    root = np.sqrt(r * r - fc * fc)
+    root = np.sqrt(np.maximum(r * r - fc * fc, 0.0))
     asn = np.arcsin(fc / r)
     G = 2 * r * r * (fc * asn + root) - 2.0 / 3.0 * root**3 - 2 * r**3 * (1 - 1 / 3.0)
     H = 4 * r * (fc * asn + root) - 4 * r * r
@@ -98,7 +98,7 @@ def volume_cut(x, f, radius):
     # Gauss-Legendre on the flat-ish sections: f(t) = a (1 - t) + b t, t in [0, 1]
     t = 0.5 * (_GL_X + 1.0)
     w = 0.5 * _GL_W
-    ft = a[:, None] * (1 - t) + b[:, None] * t
+    ft = a[:, None] + (b - a)[:, None] * t              # exact where a == b
     fc = np.clip(ft, -r, r)
     inside = np.abs(ft) < r
     dAdf = np.where(inside, 4.0 * np.sqrt(np.clip(r * r - fc * fc, 0.0, None)), 0.0)
@@ -155,3 +155,65 @@ def paper_volume(shape, x, f):
     if shape == "c":
         return float(np.sum(dx * cut_cross_section(0.5 * (a + b), r)))
     raise VleoInputError(f"unknown shape {shape!r} (use a, b or c)")
+
+
+def cut_section_means(a, b, radius):
+    """Section means (over x, f linear from a to b) of the shape (c) surface widths, with derivatives.
+
+    M = mean of dA/df = 4 sqrt(r^2 - f^2), the width of the two flat faces |y| = f inside the disc;
+    P = mean of the whole perimeter 4 sqrt(r^2 - f^2) + 4 r asin(f/r) (flat faces plus cylinder arcs).
+    Returns (M, dM/da, dM/db, dM/dr, P, dP/da, dP/db, dP/dr). Exact where |b - a| > 1e-3 r, else
+    8-point Gauss-Legendre; there dM/df, singular at f = r, is capped (it only multiplies B(m) - B(0),
+    which vanishes on the flat sections that touch the disc).
+    """
+    a, b, r = np.asarray(a, float), np.asarray(b, float), float(radius)
+    d = b - a
+    steep = np.abs(d) > 1e-3 * r
+    ds = np.where(steep, d, 1.0)
+
+    def parts(f):
+        fc = np.clip(f, -r, r)
+        root = np.sqrt(np.maximum(r * r - fc * fc, 0.0))
+        asn = np.arcsin(fc / r)
+        inside = np.abs(f) < r
+        A1 = 4.0 * root                                   # dA/df
+        Ar = np.where(inside, 4.0 * r * asn, 2.0 * np.pi * r * np.sign(f))  # dA/dr
+        return fc, root, asn, A1, Ar
+
+    fa, ra, sa, A1a, Ara = parts(a)
+    fb, rb, sb, A1b, Arb = parts(b)
+    Aa, Ab = cut_cross_section(a, r), cut_cross_section(b, r)
+    Ga, Ha = _cut_antiderivatives(a, r)
+    Gb, Hb = _cut_antiderivatives(b, r)
+    # K' = d(Ar)/dr = 4 asin(f/r) - 4 f / sqrt(r^2 - f^2); J' = d(A1)/dr = 4 r / sqrt(r^2 - f^2)
+    Ka = 4 * fa * sa + 8 * ra + 2 * np.pi * np.abs(a - fa)
+    Kb = 4 * fb * sb + 8 * rb + 2 * np.pi * np.abs(b - fb)
+    Ja, Jb = 4 * r * sa, 4 * r * sb
+    M = (Ab - Aa) / ds
+    Mr_ = (Hb - Ha) / ds                                  # mean of Ar
+    dM_da, dM_db, dM_dr = (M - A1a) / ds, (A1b - M) / ds, (Jb - Ja) / ds
+    dMr_da, dMr_db, dMr_dr = (Mr_ - Ara) / ds, (Arb - Mr_) / ds, (Kb - Ka) / ds
+
+    t = 0.5 * (_GL_X + 1.0)
+    w = 0.5 * _GL_W
+    ft = a[..., None] + (b - a)[..., None] * t          # exact where a == b
+    fc, root, asn, A1, Ar = parts(ft)
+    inside = np.abs(ft) < r
+    root_cap = np.maximum(root, 1e-6 * r)
+    sq = np.sqrt(np.maximum(r - fc, 0.0) / np.maximum(r + fc, 1e-300 * r))   # dP/df = 4 sqrt((r-f)/(r+f))
+    g = {
+        "M": A1 @ w,
+        "dM_da": (np.where(inside, -4.0 * fc / root_cap, 0.0) * (1 - t)) @ w,
+        "dM_db": (np.where(inside, -4.0 * fc / root_cap, 0.0) * t) @ w,
+        "dM_dr": np.where(inside, 4.0 * r / root_cap, 0.0) @ w,
+        "P": (A1 + Ar) @ w,
+        "dP_da": (np.where(inside, 4.0 * sq, 0.0) * (1 - t)) @ w,
+        "dP_db": (np.where(inside, 4.0 * sq, 0.0) * t) @ w,
+        "dP_dr": np.where(inside, 4.0 * asn + 4.0 * sq, 2.0 * np.pi * np.sign(ft)) @ w,
+    }
+    P = M + Mr_
+    out = (np.where(steep, M, g["M"]), np.where(steep, dM_da, g["dM_da"]), np.where(steep, dM_db, g["dM_db"]),
+           np.where(steep, dM_dr, g["dM_dr"]), np.where(steep, P, g["P"]),
+           np.where(steep, dM_da + dMr_da, g["dP_da"]), np.where(steep, dM_db + dMr_db, g["dP_db"]),
+           np.where(steep, dM_dr + dMr_dr, g["dP_dr"]))
+    return out
