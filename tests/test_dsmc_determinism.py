@@ -25,3 +25,13 @@ def test_same_seed_same_numbers_for_one_and_two_threads():
     assert np.array_equal(one.field.number_density, two.field.number_density)
     other = run_dsmc(ring, atm, surface, 40_000, threads=1, **(kw | {"seed": 43}))
     assert other.drag_N != one.drag_N
+
+
+def test_convex_shortcut_changes_no_number():
+    box = trimesh.creation.box([0.3, 0.1, 0.1])
+    atm, surface = Atmosphere.paper_350km(), Surface(0.9, 0.7)
+    fast = run_dsmc(box, atm, surface, 20_000, seed=9, threads=1, batches=4)
+    full = run_dsmc(box, atm, surface, 20_000, seed=9, threads=1, batches=4, convex_shortcut=False)
+    assert fast.convex_shortcut and not full.convex_shortcut
+    assert fast.drag_N == full.drag_N and np.array_equal(fast.force_N, full.force_N)
+    assert fast.hits["rays_cast"] < full.hits["rays_cast"]

@@ -62,16 +62,21 @@ def slice_areas(mesh, flow_dir, edges) -> np.ndarray:
     A (s - s_a)^2 / ((s_b - s_a)(s_c - s_a)) up to s_b and A (1 - (s_c - s)^2 / ((s_c - s_a)(s_c - s_b)))
     beyond it."""
     s = np.sort(mesh.triangles @ np.asarray(flow_dir, float), axis=1)
-    sa, sb, sc = s[:, 0:1], s[:, 1:2], s[:, 2:3]
-    area = mesh.area_faces[:, None]
-    x = np.asarray(edges, float)[None, :]
+    edges = np.asarray(edges, float)
+    area = mesh.area_faces
+    width = s[:, 2] - s[:, 0]
+    flat = width <= 1e-12 * max(float(edges[-1] - edges[0]), 1e-300)
+    # triangles normal to the flow (nose and tail discs) go whole into the slice that holds them
+    idx = np.clip(np.searchsorted(edges, s[flat, 0], side="right") - 1, 0, len(edges) - 2)
+    out = np.bincount(idx, area[flat], len(edges) - 1)
+    sa, sb, sc = s[~flat, 0:1], s[~flat, 1:2], s[~flat, 2:3]
+    x = edges[None, :]
     with np.errstate(invalid="ignore", divide="ignore"):
-        lower = (x - sa) ** 2 / ((sb - sa) * (sc - sa))
-        upper = 1.0 - (sc - x) ** 2 / ((sc - sa) * (sc - sb))
-    frac = np.where(x <= sa, 0.0, np.where(x >= sc, 1.0, np.where(x <= sb, lower, upper)))
-    frac = np.where(np.isfinite(frac), frac, (x >= 0.5 * (sa + sc)).astype(float))  # zero-width triangles
-    cum = (area * np.clip(frac, 0.0, 1.0)).sum(axis=0)
-    return np.diff(cum)
+        lower = np.where(sb > sa, (x - sa) ** 2 / ((sb - sa) * (sc - sa)), 1.0)
+        upper = np.where(sc > sb, 1.0 - (sc - x) ** 2 / ((sc - sa) * (sc - sb)), 1.0)
+    frac = np.where(x <= sa, 0.0, np.where(x >= sc, 1.0, np.where(x < sb, lower, upper)))
+    cum = (area[~flat, None] * np.clip(frac, 0.0, 1.0)).sum(axis=0)
+    return out + np.diff(cum)
 
 
 @dataclass
