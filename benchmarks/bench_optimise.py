@@ -31,11 +31,14 @@ SURFACES = (0.95, 0.80, 0.65)
 
 
 def run_case(a, shape, tail, atm, n, repeats=1, **kw):
-    times, m = [], None
+    """Median wall and CPU (process) time of `repeats` runs; CPU time is robust to a shared machine."""
+    times, cpu, m = [], [], None
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         m = optimise_profile(shape, tail, a, atm, n_sections=n, **kw).metadata
         times.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
+    m["cpu_s"] = float(np.median(cpu))
     return float(np.median(times)), m
 
 
@@ -58,7 +61,8 @@ def main(argv=None):
                 _, ms = run_case(a, shape, tail, atm, args.n, gas_model="single")
                 rows.append({
                     "alpha_t=g": a, "shape": shape, "tail_pct": tail, "converged": m1["converged"],
-                    "iterations": m1["iterations"], "wall_s": t1, "wall_s_2n": t2,
+                    "iterations": m1["iterations"], "wall_s": t1, "cpu_s": m1["cpu_s"], "wall_s_2n": t2,
+                    "cpu_s_2n": m2["cpu_s"],
                     "D": m1["D"], "D_reference": m1["D_reference"], "D_reduction_pct": m1["D_reduction_pct"],
                     "a_ref_m2": m1["a_ref_m2"],
                     "dD_2n_rel": m2["D"] / m1["D"] - 1.0, "dAref_2n_rel": m2["a_ref_m2"] / m1["a_ref_m2"] - 1.0,
@@ -67,20 +71,25 @@ def main(argv=None):
                     "D_body_reduction_pct": m1.get("D_body_reduction_pct", np.nan),
                     "point_A_x_m": (m1["point_A"] or [np.nan])[0], "point_B_x_m": m1["point_B"][0],
                 })
-                print(f"{a} {shape} {tail:2d}: {t1 * 1e3:6.1f} ms, {m1['iterations']:3d} it, "
+                print(f"{a} {shape} {tail:2d}: {t1 * 1e3:6.1f} ms ({m1['cpu_s'] * 1e3:6.1f} ms CPU), "
+                      f"{m1['iterations']:3d} it, "
                       f"D {m1['D']:.5f} ({m1['D_reduction_pct']:+.2f} %), A_ref {m1['a_ref_m2']:.4e}", flush=True)
     df = pd.DataFrame(rows)
     df.to_csv(out / "optimise_bench.csv", index=False)
     head = (f"n = {args.n} (2n = {2 * args.n}), median of {args.repeats} runs, one thread, "
             f"{platform.processor() or platform.machine()}, Python {platform.python_version()}\n\n"
+            f"load average at the end: {os.getloadavg()[0]:.1f}\n\n"
             f"wall time: median {df.wall_s.median() * 1e3:.0f} ms, max {df.wall_s.max() * 1e3:.0f} ms; "
-            f"at 2n median {df.wall_s_2n.median() * 1e3:.0f} ms, max {df.wall_s_2n.max() * 1e3:.0f} ms\n\n")
+            f"at 2n median {df.wall_s_2n.median() * 1e3:.0f} ms, max {df.wall_s_2n.max() * 1e3:.0f} ms\n\n"
+            f"CPU time: median {df.cpu_s.median() * 1e3:.0f} ms, max {df.cpu_s.max() * 1e3:.0f} ms; "
+            f"at 2n median {df.cpu_s_2n.median() * 1e3:.0f} ms, max {df.cpu_s_2n.max() * 1e3:.0f} ms\n\n")
     (out / "optimise_bench.md").write_text(head + to_markdown(df) + "\n")
     sweep = []
     for a, shape, tail in ((0.95, "a", 0), (0.95, "a", 25), (0.80, "a", 25), (0.65, "c", 25), (0.95, "a", 75)):
         for n in (10, 20, 40, 80, 160):
             t, m = run_case(a, shape, tail, atm, n)
             sweep.append({"alpha_t=g": a, "shape": shape, "tail_pct": tail, "n": n, "wall_s": t,
+                          "cpu_s": m["cpu_s"],
                           "iterations": m["iterations"], "D": m["D"], "a_ref_m2": m["a_ref_m2"]})
     sw = pd.DataFrame(sweep)
     sw.to_csv(out / "optimise_n_sweep.csv", index=False)

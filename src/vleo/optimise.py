@@ -201,11 +201,21 @@ def optimise_profile(shape: str, tail_pct: float, surface, atm: Atmosphere | Non
         val, g = obj_fn(_z_to_f(z, dx), gradient=True)
         return val * scale, _grad_f_to_z(g, dx) * scale
 
+    memo = {}
+
+    def vol_eval(z):                                     # SLSQP asks for value and jacobian separately
+        key = z.tobytes()
+        if key not in memo:
+            memo.clear()
+            V, gV = front_volume(shape, layout, _z_to_f(z, dx))
+            memo[key] = (V / V_t - 1.0, _grad_f_to_z(gV, dx) / V_t)
+        return memo[key]
+
     def vol_con(z):
-        return front_volume(shape, layout, _z_to_f(z, dx))[0] / V_t - 1.0
+        return vol_eval(z)[0]
 
     def vol_jac(z):
-        return _grad_f_to_z(front_volume(shape, layout, _z_to_f(z, dx))[1], dx) / V_t
+        return vol_eval(z)[1]
 
     # f_n = f_0 + dx sum_k k d_k: linear in z
     fn_row = np.concatenate(([1.0], dx * np.arange(1, n + 1)))
