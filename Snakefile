@@ -15,9 +15,22 @@ validate(config, "workflow/schemas/config.schema.yaml")
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/atmosphere.smk"
+include: "workflow/rules/optimise.smk"
+include: "workflow/rules/mesh.smk"
+include: "workflow/rules/dsmc.smk"
+include: "workflow/rules/lifetime.smk"
+include: "workflow/rules/aggregate.smk"
+include: "workflow/rules/figures.smk"
+
+
+report: "workflow/report/workflow.rst"
 
 
 rule all:
     input:
         rules.atmosphere_tables.output,
+        rules.aggregate_tables.output,
+        rules.paper_comparison.output,
+        figure_targets(),
+        field_targets(),
     default_target: True

@@ -43,13 +43,13 @@ def plot_profiles(profiles, ref_radius_m: float, length_m: float, path, title: s
 
 
 def plot_fd_over_x(curves, path, title: str) -> None:
-    """curves: iterable of (label, DataFrame with x_m, fd_per_area_Pa, fd_per_area_stderr_Pa)."""
+    """curves: iterable of (label, DataFrame with x_mid_m, fd_per_area_Pa[, fd_per_area_stderr_Pa])."""
     curves = list(curves)
     fig, ax = plt.subplots(figsize=(7, 4))
     for label, df in curves:
-        ax.plot(df["x_m"], df["fd_per_area_Pa"], label=label, drawstyle="steps-mid")
+        ax.plot(df["x_mid_m"], df["fd_per_area_Pa"], label=label, drawstyle="steps-mid")
         if "fd_per_area_stderr_Pa" in df:
-            ax.fill_between(df["x_m"], df["fd_per_area_Pa"] - df["fd_per_area_stderr_Pa"],
+            ax.fill_between(df["x_mid_m"], df["fd_per_area_Pa"] - df["fd_per_area_stderr_Pa"],
                             df["fd_per_area_Pa"] + df["fd_per_area_stderr_Pa"], step="mid", alpha=0.25)
     ax.set_xlabel("x / m")
     ax.set_ylabel("$F_d/A$ / Pa")

@@ -37,3 +37,26 @@ rule aggregate_tables:
     threads: 1
     script:
         "../scripts/aggregate_tables.py"
+
+
+rule paper_comparison:
+    """Every number and claim of the paper beside ours, with a within-band column (issue: reproduction)."""
+    input:
+        all_cases=rules.aggregate_tables.output.all_cases,
+    params:
+        aoa_surface=config["grid"]["aoa_surface"],
+    output:
+        csv=f"{RESULTS}/tables/paper_comparison.csv",
+        md=report(
+            f"{RESULTS}/tables/paper_comparison.md",
+            caption="../report/tables.rst",
+            category="Tables",
+            labels={"table": "paper comparison"},
+        ),
+    log:
+        f"{RESULTS}/logs/paper_comparison.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/paper_comparison.tsv"
+    threads: 1
+    script:
+        "../scripts/paper_comparison.py"

@@ -1,0 +1,112 @@
+"""The whole workflow on config/test.yaml in a temporary directory: every case present, no NaN, error bars."""
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+from snakemake.utils import validate
+
+from vleo.study import study_cases
+
+ROOT = Path(__file__).resolve().parents[1]
+SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+
+
+def _merged_config():
+    cfg = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    test = yaml.safe_load((ROOT / "config/test.yaml").read_text())
+    for key, block in test.items():
+        cfg.setdefault(key, {}).update(block)
+    validate(cfg, str(ROOT / "workflow/schemas/config.schema.yaml"))
+    return cfg
+
+
+@pytest.fixture(scope="module")
+def workdir(tmp_path_factory):
+    work = tmp_path_factory.mktemp("study")
+    for item in ("Snakefile", "workflow", "config", "profiles"):
+        src = ROOT / item
+        (shutil.copytree if src.is_dir() else shutil.copy)(src, work / item)
+    res = subprocess.run(SNAKEMAKE + ["-j2", "--configfile", "config/test.yaml"], cwd=work,
+                         capture_output=True, text=True, timeout=1200)
+    assert res.returncode == 0, res.stderr[-4000:]
+    return work
+
+
+def test_all_cases_table_complete(workdir):
+    cfg = _merged_config()
+    df = pd.read_csv(workdir / "results/tables/all_cases.csv")
+    expected = {c.case_id for c in study_cases(cfg["grid"])}
+    assert set(df["case"]) == expected
+    contract = ["case", "body", "shape", "tail_pct", "ring", "alpha_t", "g", "aoa_deg", "a_ref_m2", "cd",
+                "cd_stderr", "drag_N", "drag_stderr_N", "lift_N", "beta_kg_m2", "lifetime_d", "dlifetime_pct",
+                "volume_m3", "length_m", "n_particles", "wall_s"]
+    assert list(df.columns[: len(contract)]) == contract
+    numeric = df[["a_ref_m2", "cd", "cd_stderr", "drag_N", "drag_stderr_N", "beta_kg_m2", "lifetime_d",
+                  "dlifetime_pct", "volume_m3", "length_m"]]
+    assert not numeric.isna().any().any()
+    assert (df["cd_stderr"] > 0).all() and (df["drag_stderr_N"] > 0).all()
+    # every body meets the constraints of the study
+    np.testing.assert_allclose(df["volume_m3"], cfg["body"]["volume_m3"], rtol=5e-3)
+    np.testing.assert_allclose(df["length_m"], cfg["body"]["length_m"], rtol=5e-3)
+    # lifetime is consistent with beta and Cd: beta = m / (Cd A_ref)
+    np.testing.assert_allclose(df["beta_kg_m2"], cfg["body"]["mass_kg"] / (df["cd"] * df["a_ref_m2"]), rtol=1e-9)
+
+
+def test_paper_tables_have_reference_columns(workdir):
+    tables = workdir / "results/tables"
+    t6 = pd.read_csv(tables / "table6_reference.csv")
+    assert {"cd", "paper_cd", "cd_stderr"} <= set(t6.columns) and len(t6) == 2
+    t9 = pd.read_csv(tables / "table9_ring2.csv")
+    assert len(t9) == 2 and not t9["dlifetime_pct"].isna().any()
+    # ring (2) is worse than the reference at 0.95 and much better when fully specular (paper's sign pattern)
+    by_s = t9.set_index(t9["alpha_t=g"].map(lambda v: f"{float(v):.2f}"))
+    assert by_s.loc["0.95", "dlifetime_pct"] < 0 < by_s.loc["0.00", "dlifetime_pct"]
+    for name in ("table7_best_no_tail", "table8_best_tail25", "angle_of_attack", "optimised_grid"):
+        assert (tables / f"{name}.md").read_text().count("|") > 10
+
+
+def test_figures_and_fields_written(workdir):
+    figs = workdir / "results/figures"
+    for name in ("profiles_s0.95.png", "fd_over_x_s0.95.png", "shapes_t25_s0.95.png", "angle_of_attack.png"):
+        assert (figs / name).stat().st_size > 5000
+    assert (workdir / "results/fields/reference/at0.95_g0.95_aoa0.vtk").exists()
+
+
+def test_nothing_left_to_do_and_config_change_reruns_only_dependents(workdir):
+    dry = subprocess.run(SNAKEMAKE + ["-n", "--configfile", "config/test.yaml"], cwd=workdir,
+                         capture_output=True, text=True)
+    assert dry.returncode == 0 and "Nothing to be done" in dry.stdout + dry.stderr
+    # a new particle budget for the rings touches only the ring DSMC cases and what aggregates them
+    cfg = yaml.safe_load((workdir / "config/test.yaml").read_text())
+    cfg["dsmc"]["particles"]["ring"] += 8
+    (workdir / "config/changed.yaml").write_text(yaml.safe_dump(cfg))
+    dry = subprocess.run(SNAKEMAKE + ["-n", "--configfile", "config/changed.yaml"], cwd=workdir,
+                         capture_output=True, text=True)
+    out = dry.stdout + dry.stderr
+    assert dry.returncode == 0, out[-3000:]
+    jobs = dict(line.split()[:2] for line in out.splitlines()
+                if len(line.split()) == 2 and line.split()[1].isdigit() and not line.startswith("total"))
+    assert jobs.get("dsmc") == "2", out[-3000:]  # ring2 at 0.95 and 0.00
+    assert "optimise_profile" not in jobs and "mesh_optimised" not in jobs and "mesh_ring" not in jobs
+
+
+def test_single_case_rebuilds_alone(workdir):
+    target = "results/dsmc/ring2/at0.95_g0.95_aoa0.json"
+    (workdir / target).unlink()
+    res = subprocess.run(SNAKEMAKE + ["-j1", "--configfile", "config/test.yaml", target], cwd=workdir,
+                         capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, res.stderr[-3000:]
+    assert (workdir / target).exists()
+
+
+def test_typo_in_config_fails_before_any_job(workdir, tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("dsmc:\n  particels: {reference: 1000}\n")
+    res = subprocess.run(SNAKEMAKE + ["-n", "--configfile", str(bad)], cwd=workdir, capture_output=True, text=True)
+    assert res.returncode != 0
+    assert "particels" in res.stdout + res.stderr

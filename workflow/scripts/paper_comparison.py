@@ -1,0 +1,15 @@
+"""Adapter: all_cases.csv -> paper_comparison.csv/.md."""
+import logging
+
+import pandas as pd
+
+from vleo.comparison import comparison_markdown, comparison_table
+from vleo.io import atomic_path
+
+logging.basicConfig(filename=snakemake.log[0], level=logging.INFO)
+table = comparison_table(pd.read_csv(snakemake.input.all_cases), snakemake.params.aoa_surface)
+with atomic_path(snakemake.output.csv) as tmp:
+    table.to_csv(tmp, index=False)
+with atomic_path(snakemake.output.md) as tmp:
+    tmp.write_text(comparison_markdown(table))
+logging.info("%d of %d rows within band", (table["within_band"] == "yes").sum(), len(table))
