@@ -25,7 +25,7 @@ from .io import atomic_path, write_json
 from .profile import (GAS_MODELS, PAPER_MOLAR_MASS_KG_MOL, DragModel, GasFlow, ProfileLayout,
                       characteristic_points, write_profile_csv)
 from .surface import Surface
-from .volume import SHAPES, profile_area, projected_area, volume_cut, volume_revolved, volume_square
+from .volume import SHAPES, projected_area, volume_cut, volume_revolved, volume_square
 
 OBJECTIVES = ("paper", "body")
 VOLUME_RTOL = 1e-6                 # acceptance: volume equality, relative
@@ -120,7 +120,8 @@ def optimise_profile(shape: str, tail_pct: float, surface, atm: Atmosphere | Non
     surface: vleo.surface.Surface (alpha_T, g, wall temperature), or alpha_T = g as one number.
     objective: 'paper' (the 2D drag function D) or 'body' (the Sentman drag of the 3D body).
     gas_model: 'mixture' (B summed over the species) or 'single' (one gas of molar_mass_kg_mol).
-    f_start: optional n + 1 front heights to start from (default: the reference outline, see above).
+    f_start: optional n + 1 front heights to start from (default: the reference outline, see above;
+    for objective='body' the paper-objective optimum).
     Raises VleoInputError for bad or infeasible requests (naming the values).
     """
     t0 = time.perf_counter()
@@ -245,15 +246,15 @@ def _polish_volume(shape, layout, f, V_t, f_n_min, max_radius_m):
     V = front_volume(shape, layout, f)[0]
     if abs(V / V_t - 1.0) <= 1e-9:
         return f
-    delta = f.copy()
-    for _ in range(20):
-        V, gV = front_volume(shape, layout, delta)
+    shifted = f.copy()
+    for _ in range(20):                                  # Newton on the shift: dV/dshift = sum dV/df
+        V, gV = front_volume(shape, layout, shifted)
         if abs(V / V_t - 1.0) <= 1e-12:
             break
-        delta = delta - (V - V_t) / gV.sum()
-    ok = (delta[0] >= 0 and delta[-1] >= f_n_min - 1e-15
-          and (max_radius_m is None or delta[-1] <= max_radius_m))
-    return delta if ok else f
+        shifted = shifted - (V - V_t) / gV.sum()
+    ok = (shifted[0] >= 0 and shifted[-1] >= f_n_min - 1e-15
+          and (max_radius_m is None or shifted[-1] <= max_radius_m))
+    return shifted if ok else f
 
 
 def constraint_report(shape, layout: ProfileLayout, f_front, V_t) -> dict:
@@ -284,7 +285,8 @@ def _build_result(shape, layout, model, f_front, V_t, res, nfev, wall, objective
             "c": (model.body_D_cut, ref_model.body_D_cut)}[shape]
     q = atm.dynamic_pressure_Pa
     meta = {
-        "shape": shape, "tail_pct": layout.tail_pct, "alpha_t": model.surface.alpha_t, "g": model.surface.g,
+        "shape": shape, "tail_pct": int(layout.tail_pct) if layout.tail_pct.is_integer() else layout.tail_pct,
+        "alpha_t": model.surface.alpha_t, "g": model.surface.g,
         "wall_temperature_K": model.surface.wall_temperature_K, "n_sections": layout.n_sections,
         "length_m": chk["length_m"], "front_length_m": layout.front_length_m,
         "tail_length_m": layout.tail_length_m, "tail_angle_deg": layout.tail_angle_deg,
