@@ -98,7 +98,7 @@ def test_nothing_left_to_do_and_config_change_reruns_only_dependents(workdir):
 def test_single_case_rebuilds_alone(workdir):
     target = "results/dsmc/ring2/at0.95_g0.95_aoa0.json"
     (workdir / target).unlink()
-    res = subprocess.run(SNAKEMAKE + ["-j1", "--configfile", "config/test.yaml", target], cwd=workdir,
+    res = subprocess.run(SNAKEMAKE + ["-j1", target, "--configfile", "config/test.yaml"], cwd=workdir,
                          capture_output=True, text=True, timeout=600)
     assert res.returncode == 0, res.stderr[-3000:]
     assert (workdir / target).exists()

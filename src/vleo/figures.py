@@ -22,23 +22,28 @@ def _save(fig, path):
 
 
 def plot_profiles(profiles, ref_radius_m: float, length_m: float, path, title: str) -> None:
-    """profiles: iterable of (shape, tail_pct, x, f). Upper half of each profile over the reference outline."""
-    fig, axes = plt.subplots(1, 3, figsize=(14, 3.6), sharey=True)
-    for ax, shape in zip(axes, ("a", "b", "c")):
-        ax.plot([0, 0, length_m, length_m], [0, ref_radius_m, ref_radius_m, 0], color="0.6", lw=2, label="reference")
+    """profiles: iterable of (shape, tail_pct, x, f). Each shape's profiles, mirrored about the axis,
+    over the reference outline (grey), one panel per shape."""
+    profiles = list(profiles)
+    shapes = [s for s in ("a", "b", "c") if any(p[0] == s for p in profiles)]
+    fig, axes = plt.subplots(len(shapes), 1, figsize=(9, 2.6 * len(shapes)), sharex=True, squeeze=False)
+    for ax, shape in zip(axes[:, 0], shapes):
+        r = ref_radius_m
+        ax.plot([0, 0, length_m, length_m, 0], [-r, r, r, -r, -r], color="0.6", lw=2, label="reference")
         for s, tail, x, f in profiles:
             if s != shape:
                 continue
-            xs, fs = np.r_[0.0, x], np.r_[0.0, f]  # the flat nose face from the axis
-            xs, fs = np.r_[xs, xs[-1]], np.r_[fs, 0.0]  # and the flat back face
-            ax.plot(xs, fs, TAIL_STYLES.get(tail, "-"), color=SHAPE_COLOURS[shape], label=f"tail {tail} %")
-        ax.set_title(f"shape ({shape})")
-        ax.set_xlabel("x / m")
-        ax.set_aspect("equal")
+            xs = np.r_[0.0, x, x[-1]]  # flat nose face from the axis, flat back face to the axis
+            fs = np.r_[0.0, f, 0.0]
+            line, = ax.plot(xs, fs, TAIL_STYLES.get(tail, "-"), color=SHAPE_COLOURS[shape], label=f"tail {tail} %")
+            ax.plot(xs, -fs, TAIL_STYLES.get(tail, "-"), color=line.get_color())
+        ax.set_title(f"shape ({shape})", fontsize=10)
+        ax.set_ylabel("y / m")
         ax.grid(alpha=0.3)
-    axes[0].set_ylabel("half-height f / m")
-    axes[-1].legend(loc="lower right", fontsize=8)
+        ax.legend(loc="center right", fontsize=7, ncol=1)
+    axes[-1, 0].set_xlabel("x / m")
     fig.suptitle(title)
+    fig.tight_layout()
     _save(fig, path)
 
 
