@@ -30,10 +30,10 @@ def plot_profile(result, png_path) -> None:
     ax.set_aspect("equal")
     ax.set_xlabel("x / m (flow along +x)")
     ax.set_ylabel("y / m")
-    ax.set_title(f"shape ({meta['shape']}), tail {meta['tail_pct']:g} %, alpha_T = {meta['alpha_t']:g}, "
+    ax.set_title(f"{meta.get('objective', 'paper')} objective, shape ({meta['shape']}), tail {meta['tail_pct']:g} %, alpha_T = {meta['alpha_t']:g}, "
                  f"g = {meta['g']:g}: D = {meta['D']:.4g} m ({-meta['D_reduction_pct']:+.1f} % vs reference), "
                  f"A_ref = {meta['a_ref_m2']:.3g} m^2", fontsize=8)
-    ax.legend(fontsize=7, loc="lower center", ncol=2)
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.28), ncol=2, frameon=False)
     ax.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(png_path, format="png")

@@ -61,8 +61,9 @@ def run(args) -> int:
               "(--allow-unconverged writes it anyway)", file=sys.stderr)
         return 3
     paths = res.write(out, png=not args.no_plot)
-    print(f"shape {m['shape']}, tail {m['tail_pct']:g} %, alpha_T {m['alpha_t']:g}, g {m['g']:g}: "
-          f"D = {m['D']:.6g} m (reference {m['D_reference']:.6g}, {m['D_reduction_pct']:+.2f} %), "
+    print(f"shape {m['shape']}, tail {m['tail_pct']:g} %, alpha_T {m['alpha_t']:g}, g {m['g']:g}, "
+          f"objective {m['objective']}: D = {m['D']:.6g} m ({-m['D_reduction_pct']:+.2f} % vs the reference "
+          f"{m['D_reference']:.6g} m), body D = {m['D_body_m2']:.6g} m^2 ({-m['D_body_reduction_pct']:+.2f} %), "
           f"A_ref = {m['a_ref_m2']:.4g} m^2, {m['iterations']} iterations, {m['wall_s']:.3f} s, {m['message']}")
     print("wrote " + ", ".join(str(p) for p in paths.values()))
     return 0
