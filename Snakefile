@@ -2,7 +2,13 @@
 #   snakemake -j2                       full study (optimise -> mesh -> DSMC -> lifetime -> tables, figures)
 #   snakemake -j2 --configfile config/test.yaml   the reduced grid used by the tests
 #   snakemake --report report.html      HTML report with captions
+import os
+
 from snakemake.utils import min_version, validate
+
+# Jobs inherit this: the optimiser's small dense linear algebra only loses from BLAS threading, and the
+# DSMC's numba threads are set per rule from `threads:`.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 min_version("8.0")
 
