@@ -10,8 +10,8 @@ from vleo.cli import main
 from vleo.errors import VleoInputError
 from vleo.geometry.build import ring_body
 from vleo.geometry.meshinfo import mesh_info
-from vleo.geometry.rings import (PAPER_RING2_A_REF_M2, RingDesign, ring_design, ring_mesh, throat_ratio_caught,
-                                 trace_meridional_rays)
+from vleo.geometry.rings import (PAPER_RING2_A_REF_M2, RingDesign, ring_design, ring_mesh, specular_drag_area,
+                                 throat_ratio_caught, trace_meridional_rays)
 
 L, V = 0.5, 4e-3
 MESH_TOL = 1e-6  # float32 vertices; equal-area facets make the polygonal solid exact otherwise
@@ -58,14 +58,34 @@ def test_design_rules_hold(designs):
     assert (d.cone_length_m + d.tube_length_m) * np.tan(2 * d.theta) == pytest.approx(
         d.outer_radius_m + d.throat_radius_m, rel=1e-9)
     assert d.tube_length_m > 0.05 * L  # a real tubular section, not ring (1) again
+    assert d.objective == "specular_drag"
 
 
-def test_ring2_is_a_local_optimum_of_the_mirror_momentum(designs):
+def test_ring2_tube_length_minimises_specular_drag(designs):
+    """The chosen tube length beats clearly different ones (+-0.05 m) and rings (1), (3): the estimate's
+    sampling noise is ~1 % (Sobol, 8192 points), the margins below are > 20 %."""
     d = designs[2]
-    for step in (-0.2, 0.2):
-        other = ring_design(2, mirror_angle_deg=d.mirror_angle_deg + step)
+    best = specular_drag_area(d)
+    for step in (-0.05, 0.05):
+        other = ring_design(2, tube_length_m=d.tube_length_m + step)
         assert other.volume_m3 == pytest.approx(V, rel=1e-9) and other.length_m == pytest.approx(L, rel=1e-12)
-        assert other.mirror_x_momentum_m2 >= d.mirror_x_momentum_m2
+        assert specular_drag_area(other) > 1.2 * best
+    assert specular_drag_area(designs[1]) > 1.2 * best and specular_drag_area(designs[3]) > 1.2 * best
+
+
+def test_specular_drag_vanishes_for_a_cold_beam(designs):
+    """Two parallel mirrors restore every axial ray: at s -> infinity the drag of each ring vanishes,
+    its drag at the paper's s is the thermal spread alone."""
+    for d in designs.values():
+        warm = specular_drag_area(d)
+        assert specular_drag_area(d, speed_ratios=[1e6], weights=[1.0], n_log2=10) < 1e-6 * warm
+
+
+def test_specular_drag_estimate_is_momentum_balance_of_a_tube():
+    """Sanity of the 3D tracer: a straight tube (cone angle -> 0 walls parallel to x) takes no x-momentum
+    from specular hits, whatever the thermal spread."""
+    d = RingDesign(2, 10.0, 0.08, 0.0799999, 0.5 - 2 * 1e-7 / np.tan(np.radians(10.0)))
+    assert specular_drag_area(d, speed_ratios=[2.0], weights=[1.0], n_log2=10) < 1e-4 * d.a_ref_disc_m2
 
 
 def test_mis_designed_ring_fails_the_ray_check(designs):
@@ -84,19 +104,15 @@ def test_more_tube_crossings_more_reflections():
         assert d.volume_m3 == pytest.approx(V, rel=1e-9)
 
 
-def test_ring2_a_ref_compared_with_paper(designs):
-    """Reference column only: the paper's 1.13e-2 m^2 lies between our annulus and our rim disc."""
-    d = designs[2]
-    assert d.a_ref_annulus_m2 < PAPER_RING2_A_REF_M2 < d.a_ref_disc_m2
-
-
 def test_bad_ring_inputs():
     with pytest.raises(VleoInputError, match="1, 2 or 3"):
         ring_design(4)
     with pytest.raises(VleoInputError, match="throat"):
         RingDesign(2, 10.0, 0.05, 0.06, 0.1)
-    with pytest.raises(VleoInputError, match="mirror angle"):
-        ring_design(2, mirror_angle_deg=3.0)
+    with pytest.raises(VleoInputError, match="tube length"):
+        ring_design(2, tube_length_m=0.6)
+    with pytest.raises(VleoInputError, match="objective"):
+        ring_design(2, objective="fastest")
     with pytest.raises(VleoInputError, match="tube_crossings"):
         ring_design(3, tube_crossings=0)
 

@@ -22,10 +22,11 @@ def add_parser(sub):
                    help="reference radius: 'constraint' (sqrt(V/(pi L)), default), 'paper' (0.05 m) or metres")
     p.add_argument("--length-m", type=float, default=LENGTH_M, help="body length for --reference/--ring")
     p.add_argument("--volume-m3", type=float, default=VOLUME_M3, help="body volume for --reference/--ring")
-    p.add_argument("--mirror-angle-deg", type=float, help="ring 2: fix the mirror angle instead of optimising it")
+    p.add_argument("--tube-length-m", type=float, help="ring 2: fix the tube length instead of optimising it")
     p.add_argument("--tube-crossings", type=float, default=3.0, help="ring 3: ray crossings of the tube")
-    p.add_argument("--ring-objective", default="mirror_momentum", choices=("mirror_momentum", "frontal_area"),
-                   help="ring 2 design rule for the free parameter")
+    p.add_argument("--ring-objective", default="specular_drag",
+                   choices=("specular_drag", "mirror_momentum", "frontal_area"),
+                   help="ring 2 design rule for the free tube length (default: least fully specular drag)")
     p.add_argument("--n-around", type=int, default=MeshResolution.n_around, help="facets around round sections")
     p.add_argument("--n-along", type=int, default=MeshResolution.n_along, help="subdivisions per profile section")
     p.add_argument("--out", required=True,
@@ -54,7 +55,7 @@ def run(args) -> int:
     else:
         kw = {}
         if args.ring == 2:
-            kw = {"objective": args.ring_objective, "mirror_angle_deg": args.mirror_angle_deg}
+            kw = {"objective": args.ring_objective, "tube_length_m": args.tube_length_m}
         elif args.ring == 3:
             kw = {"tube_crossings": args.tube_crossings}
         mesh, info, design = ring_body(args.ring, args.length_m, args.volume_m3, res, **kw)

@@ -11,7 +11,7 @@ from ..errors import VleoInputError
 from .bodies import LENGTH_M, PAPER_REFERENCE_RADIUS_M, VOLUME_M3, MeshResolution, body_from_profile, reference_cylinder
 from .meshinfo import mesh_info, write_body
 from .profile import SHAPES, profile_a_ref, profile_volume, read_profile_csv, validate_profile
-from .rings import PAPER_RING2_A_REF_M2, ring_design, ring_mesh, trace_meridional_rays
+from .rings import PAPER_RING2_A_REF_M2, ring_design, ring_mesh, specular_drag_area, trace_meridional_rays
 
 
 def _common(mesh, resolution, target_volume, target_length, analytic_a_ref, **extra):
@@ -81,8 +81,10 @@ def ring_body(kind: int, length_m: float = LENGTH_M, volume_m3: float = VOLUME_M
     mesh = ring_mesh(design, resolution)
     y0, hits, final = trace_meridional_rays(design)
     bore = np.abs(y0) > design.throat_radius_m
+    params = design.as_dict()
+    params["specular_cda_m2"] = specular_drag_area(design)  # Cd A_ref at g = 0, paper atmosphere (O, N2, N)
     info = _common(mesh, resolution, volume_m3, length_m, design.a_ref_annulus_m2, body=f"ring{design.kind}",
-                   shape="", tail_pct=0, ring=design.kind, ring_params=design.as_dict(),
+                   shape="", tail_pct=0, ring=design.kind, ring_params=params,
                    ray_check={"n_rays": int(len(y0)), "reflections_min": int(hits[bore].min()),
                               "reflections_max": int(hits[bore].max()),
                               "max_exit_direction_error": float(np.abs(final - [1.0, 0.0]).max())})

@@ -12,13 +12,15 @@ Design rules (t = tan theta, T = tan 2 theta, rho = r_t / R):
   ring (1), (3):  rho = (1 + t^2) / (3 - t^2)                 [no second hit on the converging walls and
                                                                 every ray leaving the tube is caught]
   ring (2):       (l_c + l_t) T = R + r_t                      [rays cross the tube without touching it]
-The free parameter left by L, V and the rule is fixed by minimising the x-momentum the mirrors exchange,
-A_annulus * sin^2(theta) (ring 2), or by the number of tube crossings (ring 3).
+The free parameter left by L, V and the rule is the tube length: ring (2) takes the one with the least fully
+specular drag (exact 3D specular tracing of the thermal free stream, `specular_drag_area`); ring (3) takes
+it from the number of tube crossings.
 """
 
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass
+from functools import lru_cache
 
 import numpy as np
 import trimesh
@@ -125,44 +127,52 @@ def _ring13(theta, L, crossings):
     return R, rho * R, crossings * 2 * rho * R / T
 
 
-def _ring2_at(theta, L, V):
-    """Ring (2) at mirror angle theta: every (R, r_t, l_t) with the exact-two-reflection rule, l_t >= 0 and
-    volume V. The family folds: below an angle there is none, above it two branches (thin and thick)."""
-    t, T = np.tan(theta), np.tan(2 * theta)
-    q = T / t
+def _ring2(l_t, L, V):
+    """Ring (2) with tube length l_t: l_c = (L - l_t)/2 and the rule (l_c + l_t) T = R + r_t with
+    R - r_t = l_c t give R, r_t explicitly in theta; the volume fixes theta (one root). None if infeasible."""
+    l_c = 0.5 * (L - l_t)
 
-    def parts(R):
-        r_t = (R * (1 + q) - L * T) / (q - 1)  # from (L - l_c) T = R + r_t, l_c = (R - r_t)/t
-        l_c = (R - r_t) / t
-        return r_t, l_c, L - 2 * l_c
+    def parts(theta):
+        t, T = np.tan(theta), np.tan(2 * theta)
+        return 0.5 * (l_c * t + (l_c + l_t) * T), 0.5 * ((l_c + l_t) * T - l_c * t)
 
-    def excess(R):
-        r_t, l_c, l_t = parts(R)
+    def excess(theta):
+        R, r_t = parts(theta)
         return ring_volume(R, r_t, l_c, l_t) - V
 
-    Rs = np.geomspace(1e-3 * L, 10 * L, 4000)
-    r_t, _, l_t = parts(Rs)
-    ok = (r_t > 0) & (r_t < Rs) & (l_t >= 0)
-    g = np.where(ok, ring_volume(Rs, r_t, (Rs - r_t) / t, l_t) - V, np.nan)
-    idx = np.where(ok[:-1] & ok[1:] & (np.sign(g[:-1]) != np.sign(g[1:])))[0]
-    out = []
-    for i in idx:
-        R = brentq(excess, Rs[i], Rs[i + 1], xtol=1e-15, rtol=1e-13)
-        r_t, _, l_t = parts(R)
-        out.append((R, r_t, max(l_t, 0.0)))
-    return out
+    th = np.radians(np.linspace(0.05, 44.9, 2000))
+    R, r_t = parts(th)
+    g = np.where((r_t > 0) & (r_t < R), excess(th), np.nan)
+    idx = np.where(np.sign(g[:-1]) * np.sign(g[1:]) < 0)[0]
+    if idx.size == 0:
+        return None
+    theta = brentq(excess, th[idx[0]], th[idx[0] + 1], xtol=1e-15, rtol=1e-14)
+    R, r_t = parts(theta)
+    return float(np.degrees(theta)), float(R), float(r_t), float(l_t)
+
+
+RING2_OBJECTIVES = ("specular_drag", "mirror_momentum", "frontal_area")
 
 
 def ring_design(kind: int, length_m: float = LENGTH_M, volume_m3: float = VOLUME_M3, tube_crossings: float = 3.0,
-                objective: str = "mirror_momentum", mirror_angle_deg: float | None = None) -> RingDesign:
+                objective: str = "specular_drag", tube_length_m: float | None = None) -> RingDesign:
     """Solve the ring of `kind` for length L and volume V.
 
     kind 1: converging + diverging cones, rho rule; 2 unknowns (theta, R), fully determined.
-    kind 2: cones + tube crossed without reflection; free theta chosen to minimise `objective`
-            ("mirror_momentum": A_annulus sin^2 theta, the default; "frontal_area": A_annulus), or given
-            as `mirror_angle_deg`.
+    kind 2: cones + a tube crossed without reflection; the one free parameter, the tube length, is given
+            (`tube_length_m`) or chosen to minimise `objective`: "specular_drag" (default: the fully
+            specular drag area of `specular_drag_area`), "mirror_momentum" (A_annulus sin^2 theta) or
+            "frontal_area" (A_annulus; degenerates to a thin-walled tube, kept for comparison).
     kind 3: cones + tube with `tube_crossings` ray crossings (several reflections), rho rule.
     """
+    # normalised arguments -> one cache entry per design (the ring-2 optimisation takes seconds)
+    return _ring_design(int(kind) if kind in RING_KINDS else kind, float(length_m), float(volume_m3),
+                        float(tube_crossings), str(objective),
+                        None if tube_length_m is None else float(tube_length_m))
+
+
+@lru_cache(maxsize=64)
+def _ring_design(kind, length_m, volume_m3, tube_crossings, objective, tube_length_m) -> RingDesign:
     if kind not in RING_KINDS:
         raise VleoInputError(f"ring kind must be 1, 2 or 3, got {kind!r}")
     if not (np.isfinite(length_m) and length_m > 0 and np.isfinite(volume_m3) and volume_m3 > 0):
@@ -183,35 +193,33 @@ def ring_design(kind: int, length_m: float = LENGTH_M, volume_m3: float = VOLUME
         theta = brentq(excess, lo, hi, xtol=1e-14)
         R, r_t, l_t = _ring13(theta, L, crossings)
         return RingDesign(kind, float(np.degrees(theta)), float(R), float(r_t), float(l_t), "rho rule")
-    # ring 2: one free parameter left; scan the mirror angle over both branches, then refine
-    scores = {"mirror_momentum": lambda d: d.mirror_x_momentum_m2, "frontal_area": lambda d: d.a_ref_annulus_m2}
-    if objective not in scores:
-        raise VleoInputError(f"unknown ring objective {objective!r} (use {', '.join(scores)})")
+    if objective not in RING2_OBJECTIVES:
+        raise VleoInputError(f"unknown ring objective {objective!r} (use {', '.join(RING2_OBJECTIVES)})")
 
-    def design(theta):
-        designs = [RingDesign(2, float(np.degrees(theta)), float(R), float(r_t), float(l_t), objective)
-                   for R, r_t, l_t in _ring2_at(theta, L, V)]
-        return min(designs, key=scores[objective]) if designs else None
+    def design(l_t):
+        sol = _ring2(l_t, L, V)
+        return None if sol is None else RingDesign(2, *sol, objective=objective)
 
-    if mirror_angle_deg is not None:
-        d = design(np.radians(mirror_angle_deg))
+    if tube_length_m is not None:
+        d = design(float(tube_length_m)) if 0.0 <= tube_length_m < L else None
         if d is None:
-            raise VleoInputError(f"no ring 2 with mirror angle {mirror_angle_deg!r} deg meets L={L}, V={V}")
+            raise VleoInputError(f"no ring 2 with tube length {tube_length_m!r} m meets L={L} m, V={V} m^3")
         return d
+    score = {"specular_drag": specular_drag_area, "mirror_momentum": lambda d: d.mirror_x_momentum_m2,
+             "frontal_area": lambda d: d.a_ref_annulus_m2}[objective]
 
-    def cost(theta):
-        d = design(theta)
-        return np.inf if d is None else scores[objective](d)
+    def cost(l_t):
+        d = design(l_t)
+        return np.inf if d is None else score(d)
 
-    grid = np.radians(np.linspace(1.0, 40.0, 157))
-    costs = np.array([cost(th) for th in grid])
+    grid = np.linspace(0.0, 0.96 * L, 25)
+    costs = np.array([cost(v) for v in grid])
     if not np.isfinite(costs).any():
         raise VleoInputError(f"no ring 2 with L={L} m holds V={V} m^3")
-    i = int(np.nanargmin(costs))
+    i = int(np.argmin(costs))
     lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)]
-    res = minimize_scalar(cost, bounds=(lo, hi), method="bounded", options={"xatol": 1e-8})
-    best = res.x if res.fun <= costs[i] else grid[i]
-    return design(best)
+    res = minimize_scalar(cost, bounds=(lo, hi), method="bounded", options={"xatol": 1e-4 * L})
+    return design(res.x if res.fun <= costs[i] else grid[i])
 
 
 def trace_meridional_rays(design: RingDesign, n_rays: int = 401, max_hits: int = 200, paths: bool = False):
@@ -252,6 +260,129 @@ def trace_meridional_rays(design: RingDesign, n_rays: int = 401, max_hits: int =
             pts.append(p + d * max(1.1 * L - p[0], 0.0) / max(d[0], 1e-12))
             polylines.append(np.array(pts))
     return (y0, hits, final, polylines) if paths else (y0, hits, final)
+
+
+def _wall_segments(design: RingDesign):
+    """Both bore walls in the meridional plane as segments a -> b with unit normals."""
+    x, r = design.contour()
+    a = np.array([[x[i], s * r[i]] for s in (1.0, -1.0) for i in range(len(x) - 1)])
+    b = np.array([[x[i + 1], s * r[i + 1]] for s in (1.0, -1.0) for i in range(len(x) - 1)])
+    e = b - a
+    normals = np.column_stack([-e[:, 1], e[:, 0]]) / np.hypot(e[:, 0], e[:, 1])[:, None]
+    return a, e, normals
+
+
+def _trace_batch(design: RingDesign, y0, directions, max_hits: int = 100):
+    """Specular tracing of many meridional rays at once from x = 0; returns the exit directions."""
+    a, e, normals = _wall_segments(design)
+    p = np.column_stack([np.zeros_like(y0), y0])
+    d = np.array(directions, dtype=float)
+    active = np.ones(len(y0), bool)
+    rows = np.arange(len(y0))
+    for _ in range(max_hits):
+        den = d[:, None, 1] * e[None, :, 0] - d[:, None, 0] * e[None, :, 1]
+        w = a[None] - p[:, None]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = (w[..., 1] * e[None, :, 0] - w[..., 0] * e[None, :, 1]) / den
+            u = (d[:, None, 0] * w[..., 1] - d[:, None, 1] * w[..., 0]) / den
+        ok = active[:, None] & (np.abs(den) > 1e-300) & (t > 1e-12) & (u >= 0.0) & (u <= 1.0)
+        t = np.where(ok, t, np.inf)
+        j = np.argmin(t, axis=1)
+        tj = t[rows, j]
+        active = np.isfinite(tj)
+        if not active.any():
+            break
+        n = normals[j[active]]
+        p[active] += tj[active, None] * d[active]
+        d[active] -= 2.0 * np.sum(d[active] * n, axis=1)[:, None] * n
+    return d
+
+
+def _trace_bore_3d(design: RingDesign, pos, directions, max_hits: int = 200):
+    """Exact specular tracing of 3D rays inside the smooth bore (cones and tube of revolution about x);
+    rays end when they leave through either opening. Returns the exit directions."""
+    x, r = design.contour()
+    slope = np.diff(r) / np.diff(x)
+    r_at0 = r[:-1] - slope * x[:-1]  # bore radius of segment k: rho(x) = r_at0[k] + slope[k] x
+    p = np.array(pos, dtype=float)
+    d = np.array(directions, dtype=float)
+    active = np.ones(len(p), bool)
+    eps = 1e-12 * x[-1]
+    for _ in range(max_hits):
+        best = np.full(len(p), np.inf)
+        seg = np.zeros(len(p), int)
+        for k in range(len(slope)):
+            m, c0 = slope[k], r_at0[k]
+            rho_p = c0 + m * p[:, 0]
+            A = d[:, 1] ** 2 + d[:, 2] ** 2 - (m * d[:, 0]) ** 2
+            B = 2.0 * (p[:, 1] * d[:, 1] + p[:, 2] * d[:, 2] - m * d[:, 0] * rho_p)
+            C = p[:, 1] ** 2 + p[:, 2] ** 2 - rho_p**2
+            disc = B * B - 4.0 * A * C
+            with np.errstate(divide="ignore", invalid="ignore"):
+                sq = np.sqrt(np.where(disc >= 0, disc, np.nan))
+                lin = np.abs(A) < 1e-14
+                roots = [np.where(lin, -C / B, (-B - sq) / (2 * A)), np.where(lin, np.inf, (-B + sq) / (2 * A))]
+            for t in roots:
+                t = np.where(np.isfinite(t), t, np.inf)
+                with np.errstate(invalid="ignore"):
+                    xh = p[:, 0] + np.where(np.isfinite(t), t, 0.0) * d[:, 0]
+                ok = (active & np.isfinite(t) & (t > eps) & (xh >= x[k] - eps) & (xh <= x[k + 1] + eps)
+                      & (c0 + m * xh >= 0.0) & (t < best))
+                best = np.where(ok, t, best)
+                seg = np.where(ok, k, seg)
+        active = np.isfinite(best)
+        if not active.any():
+            break
+        q = p[active] + best[active, None] * d[active]
+        m = slope[seg[active]]
+        n = np.column_stack([-m * (r_at0[seg[active]] + m * q[:, 0]), q[:, 1], q[:, 2]])
+        n /= np.linalg.norm(n, axis=1)[:, None]
+        da = d[active]
+        d[active] = da - 2.0 * np.sum(da * n, axis=1)[:, None] * n
+        p[active] = q
+    return d
+
+
+def _default_gas():
+    """Species of the paper's atmosphere with >= 1 % of the mass (O, N2, N): speed ratios and weights."""
+    from ..atmosphere import Atmosphere
+
+    atm = Atmosphere.paper_350km()
+    keep = atm.mass_fractions >= 0.01
+    w = atm.mass_fractions[keep]
+    return tuple(atm.speed_ratios[keep]), tuple(w / w.sum())
+
+
+def specular_drag_area(design: RingDesign, speed_ratios=None, weights=None, n_log2: int = 13) -> float:
+    """Fully specular drag of the ring as D / q (= Cd A_ref, m^2, q = rho V^2 / 2) in collisionless flow.
+
+    The free stream (per species: speed ratio s, drift +x, mass-fraction weight w) entering the bore's
+    front disc is sampled with a scrambled Sobol set (area-weighted radius; velocity drawn from the
+    drifting Maxwellian, flux-weighted by v_x), traced with exact specular reflections on the smooth
+    bore in 3D, and the x-momentum it loses summed:
+      D / (rho V^2) = sum_i w_i pi R^2 < max(v_x, 0) |v| (d_in,x - d_out,x) >   (velocities in units of V).
+    The outer cylinder and the tube cannot take x-momentum from specular hits (normals perpendicular to
+    x) and particles entering from behind are negligible (s >~ 7), so this is the whole drag of the
+    knife-edged ring up to sampling noise (~1 %) and the species left out (docs/geometry.md)."""
+    from scipy.stats import norm, qmc
+
+    if speed_ratios is None:
+        speed_ratios, weights = _default_gas()
+    weights = np.ones(len(speed_ratios)) / len(speed_ratios) if weights is None else np.asarray(weights, float)
+    u = qmc.Sobol(d=4, scramble=True, seed=12345).random_base2(n_log2)
+    R = design.outer_radius_m
+    pos = np.column_stack([np.zeros(len(u)), R * np.sqrt(u[:, 0]), np.zeros(len(u))])  # uniform over the disc
+    g = norm.ppf(np.clip(u[:, 1:], 1e-12, 1 - 1e-12))
+    total = 0.0
+    for s, w in zip(speed_ratios, weights):
+        v = g / (s * np.sqrt(2.0))  # thermal components, sigma = sqrt(kT/m) = V / (s sqrt 2)
+        v[:, 0] += 1.0
+        flux = np.clip(v[:, 0], 0.0, None)  # only particles moving into the bore cross x = 0
+        speed = np.linalg.norm(v, axis=1)
+        d_in = v / speed[:, None]
+        d_out = _trace_bore_3d(design, pos, d_in)
+        total += w * np.pi * R**2 * np.mean(flux * speed * (d_in[:, 0] - d_out[:, 0]))
+    return 2.0 * total
 
 
 def ring_mesh(design: RingDesign, resolution: MeshResolution = MeshResolution()) -> trimesh.Trimesh:
