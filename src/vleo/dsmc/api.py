@@ -201,6 +201,8 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface, n_particles: int, seed: in
     old_threads = numba.get_num_threads()
     if threads is not None:
         numba.set_num_threads(int(threads))
+    # hand out work slots one at a time: a thread that the OS pauses does not hold back the others
+    old_chunk = numba.set_parallel_chunksize(1)
     used_threads = numba.get_num_threads()
     edges = np.linspace(0, n_per_batch, min(N_CHUNKS, n_per_batch) + 1).astype(np.int64)
     t_trace = time.perf_counter()
@@ -218,6 +220,7 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface, n_particles: int, seed: in
                 _progress(j + 1, len(edges) - 1, t_trace)
     finally:
         numba.set_num_threads(old_threads)
+        numba.set_parallel_chunksize(old_chunk)
     trace_s = time.perf_counter() - t_trace
 
     def mean_err(a):

@@ -62,11 +62,13 @@ def _injection_rays(n, seed, grp_species, grp_offset, grp_face, box_lo, box_hi, 
 def _cast_all(o, d, nodes, first, count, tris):
     n = o.shape[0]
     hit = np.empty(n, np.int64)
-    for i in prange(n):
-        stack = np.empty(64, np.int64)
+    block = 4096
+    for j in prange((n + block - 1) // block):
+        stack = np.empty(64, np.int64)  # scratch per block, not per ray
         stack_t = np.empty(64)
-        _, hit[i] = closest_hit(o[i, 0], o[i, 1], o[i, 2], d[i, 0], d[i, 1], d[i, 2], np.inf, -1,
-                                nodes, first, count, tris, stack, stack_t)
+        for i in range(j * block, min(n, (j + 1) * block)):
+            _, hit[i] = closest_hit(o[i, 0], o[i, 1], o[i, 2], d[i, 0], d[i, 1], d[i, 2], np.inf, -1,
+                                    nodes, first, count, tris, stack, stack_t)
     return hit
 
 
@@ -96,6 +98,7 @@ def bench_mesh(name, mesh, n_particles: int, threads: int, surface: Surface, rep
     o, d = injection_rays(mesh, atm, rays, seed=1)
     old = numba.get_num_threads()
     numba.set_num_threads(threads)
+    old_chunk = numba.set_parallel_chunksize(1)
     try:
         _cast_all(o[:1000], d[:1000], bvh.nodes, bvh.first, bvh.count, bvh.tris)
         t0 = time.perf_counter()
@@ -103,6 +106,7 @@ def bench_mesh(name, mesh, n_particles: int, threads: int, surface: Surface, rep
         own_s = time.perf_counter() - t0
     finally:
         numba.set_num_threads(old)
+        numba.set_parallel_chunksize(old_chunk)
     embree_s = None
     embree_hit = None
     try:
