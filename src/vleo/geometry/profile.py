@@ -91,10 +91,10 @@ def _segment_quadrature(x, f):
 
 
 def section_area_c(f, r):
-    """Cross-section of shape (c): slab |y| <= f cut from the disc of radius r  # paper Eq. (A) "A = r^2 (pi - phi + sin phi)"
-    with phi = pi - 2 arcsin(f/r) (Eq. A_beta)."""
+    """Cross-section of shape (c): the slab |y| <= f cut from the disc of radius r, with the paper's
+    opening angle phi = pi - 2 arcsin(f/r) (Eq. A_beta)."""
     phi = np.pi - 2.0 * np.arcsin(np.clip(np.asarray(f) / r, 0.0, 1.0))
-    return r**2 * (np.pi - phi + np.sin(phi))
+    return r**2 * (np.pi - phi + np.sin(phi))  # paper Eq. (A): A = r^2 (pi - phi + sin phi)
 
 
 def profile_volume(x, f, shape: str) -> float:
