@@ -142,7 +142,15 @@ def bench_mesh(name, mesh, n_particles: int, threads: int, surface: Surface, rep
 def run_benchmark(n_particles: int = 1_000_000, threads: int = 2, sphere_subdivisions: int = 6,
                   alpha_t: float = 0.95, g: float = 0.95) -> list[dict]:
     surface = Surface(alpha_t, g)
-    meshes = [("reference cylinder (128 sections)", reference_cylinder()),
+    try:  # the study's reference body, as the workflow meshes it
+        from ..geometry.build import reference_body
+
+        ref = reference_body()[0]
+        ref_name = f"reference body (vleo.geometry, {len(ref.faces)} triangles)"
+    except Exception:  # geometry helpers unavailable: an equivalent faceted cylinder
+        ref = reference_cylinder()
+        ref_name = "reference cylinder (128 sections)"
+    meshes = [(ref_name, ref),
               (f"icosphere subdiv {sphere_subdivisions}",
                trimesh.creation.icosphere(subdivisions=sphere_subdivisions, radius=0.25))]
     return [bench_mesh(name, m, n_particles, threads, surface) for name, m in meshes]
