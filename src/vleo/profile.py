@@ -13,7 +13,6 @@ from __future__ import annotations
 import csv
 from dataclasses import dataclass
 from functools import cached_property
-from pathlib import Path
 
 import numpy as np
 from scipy.special import erf
@@ -334,16 +333,8 @@ def write_profile_csv(path, x, f) -> None:
 
 
 def read_profile(csv_path) -> tuple[np.ndarray, np.ndarray]:
-    """Read a profile CSV (header `x_m,f_m`) back as (x, f) arrays."""
-    path = Path(csv_path)
-    with open(path, newline="") as fh:
-        rows = list(csv.reader(fh))
-    if not rows or [c.strip() for c in rows[0]] != ["x_m", "f_m"]:
-        raise VleoInputError(f"{path}: expected the header 'x_m,f_m'")
-    data = np.array([[float(v) for v in r] for r in rows[1:] if r], dtype=float)
-    if data.ndim != 2 or data.shape[0] < 2 or data.shape[1] != 2:
-        raise VleoInputError(f"{path}: need at least two rows of x_m,f_m")
-    x, f = data[:, 0], data[:, 1]
-    if x[0] != 0.0 or np.any(np.diff(x) <= 0) or np.any(f < 0):
-        raise VleoInputError(f"{path}: x must start at 0 and increase, f must be >= 0")
+    """Read a profile CSV (header `x_m,f_m`) back as validated (x, f) arrays."""
+    from .geometry.profile import read_profile_csv  # the one reader (it also checks the profile is meshable)
+
+    x, f, _ = read_profile_csv(csv_path)
     return x, f

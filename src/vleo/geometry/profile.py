@@ -13,10 +13,10 @@ import numpy as np
 from scipy.optimize import brentq
 
 from ..errors import VleoInputError
+from ..volume import SHAPES, projected_area, shape_volume
 
-SHAPES = ("a", "b", "c")
+
 TAIL_ANGLE_DEG = 8.0  # the paper's fixed tail angle (Section 3.1)
-_GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(24)
 
 
 def validate_profile(x, f) -> tuple[np.ndarray, np.ndarray]:
@@ -79,49 +79,16 @@ def read_profile_csv(path) -> tuple[np.ndarray, np.ndarray, dict]:
     return x, f, meta
 
 
-def _segment_quadrature(x, f):
-    """Gauss-Legendre nodes/weights on every linear segment: integrates smooth functions of f exactly
-    enough (24 points per segment) for the arcsin terms of shape (c)."""
-    a, b = x[:-1, None], x[1:, None]
-    t = 0.5 * (_GAUSS_X[None, :] + 1.0)
-    xs = a + (b - a) * t
-    fs = f[:-1, None] + (f[1:, None] - f[:-1, None]) * t
-    ws = 0.5 * (b - a) * _GAUSS_W[None, :]
-    return xs, fs, ws
-
-
-def section_area_c(f, r):
-    """Cross-section of shape (c): the slab |y| <= f cut from the disc of radius r, with the paper's
-    opening angle phi = pi - 2 arcsin(f/r) (Eq. A_beta)."""
-    phi = np.pi - 2.0 * np.arcsin(np.clip(np.asarray(f) / r, 0.0, 1.0))
-    return r**2 * (np.pi - phi + np.sin(phi))  # paper Eq. (A): A = r^2 (pi - phi + sin phi)
-
-
 def profile_volume(x, f, shape: str) -> float:
-    """Exact volume (m^3) of the 3D shape built from the piecewise-linear profile.
-
-    (a) pi * int f^2 dx (paper V_a); (b) 4 * (int f dx) * f_max (paper V_b, half-depth f_max);
-    (c) int A(f) dx with A the slab-disc section of radius f_max (paper V_c, here integrated exactly
-    instead of the paper's mid-point rule)."""
+    """Exact volume (m^3) of the 3D shape built from the piecewise-linear profile: the paper's V_a, V_b,
+    V_c (Appendix C) as integrated exactly in `vleo.volume`, the one home of those equations."""
     x, f = validate_profile(x, f)
-    xs, fs, ws = _segment_quadrature(x, f)
-    if shape == "a":
-        return float(np.pi * np.sum(ws * fs**2))  # V_a = pi int f^2 dx
-    if shape == "b":
-        return float(4.0 * np.sum(ws * fs) * f.max())  # V_b = 4 A f_max
-    if shape == "c":
-        return float(np.sum(ws * section_area_c(fs, f.max())))  # V_c = int A dx
-    raise VleoInputError(f"unknown shape {shape!r} (use a, b or c)")
+    return float(shape_volume(shape, x, f)[0])
 
 
 def profile_a_ref(f, shape: str) -> float:
     """Analytic projected frontal area (m^2): pi f_max^2 for (a) and (c), (2 f_max)^2 for (b)."""
-    fm = float(np.max(f))
-    if shape in ("a", "c"):
-        return np.pi * fm**2
-    if shape == "b":
-        return 4.0 * fm**2
-    raise VleoInputError(f"unknown shape {shape!r} (use a, b or c)")
+    return float(projected_area(shape, np.max(f)))
 
 
 def synthetic_profile(shape: str, tail_pct: float = 0.0, length_m: float = 0.5, volume_m3: float = 4e-3,
