@@ -7,7 +7,7 @@ import numpy as np
 import pandas as pd
 
 from . import paper
-from .aggregate import _at, aoa_table, baseline_lifetime, best_design
+from .aggregate import _at, aoa_table, best_design
 from .study import fmt_surface
 
 COLUMNS = ["item", "paper", "vleo", "vleo_stderr", "difference", "band", "within_band"]
