@@ -48,3 +48,18 @@ def test_frontal_area_of_convex_cylinder():
     res = run_dsmc(mesh, Atmosphere.paper_350km().subset(["O"]), Surface(1, 1), 2000, seed=0, threads=1, batches=2)
     polygon = 0.5 * 64 * 0.05**2 * np.sin(2 * np.pi / 64)  # the 64-gon's area
     assert res.a_ref_m2 == pytest.approx(polygon, rel=1e-9)
+
+
+def test_moment_transfers_between_points_and_surface_tallies_add_up():
+    body = trimesh.creation.box([0.3, 0.2, 0.1])
+    atm, surface = Atmosphere.paper_350km(), Surface(0.9, 0.8)
+    p1, p2 = np.zeros(3), np.array([-0.2, 0.1, 0.05])
+    r1 = run_dsmc(body, atm, surface, 40_000, seed=3, aoa_deg=15.0, threads=1, batches=4, moment_point=p1)
+    r2 = run_dsmc(body, atm, surface, 40_000, seed=3, aoa_deg=15.0, threads=1, batches=4, moment_point=p2)
+    # same particles: M(p2) = M(p1) + (p1 - p2) x F
+    assert np.allclose(r2.moment_Nm, r1.moment_Nm + np.cross(p1 - p2, r1.force_N), rtol=1e-9, atol=1e-15)
+    assert np.allclose(r1.surface.force.sum(axis=0), r1.force_N, rtol=1e-9)
+    assert r1.surface.heat_W.sum() == pytest.approx(r1.heat_W, rel=1e-9)
+    assert (r1.surface.pressure_Pa >= 0).all() and r1.heat_W > 0
+    assert r1.profile.drag_N.sum() == pytest.approx(r1.drag_N, rel=1e-9)
+    assert r1.profile.area_m2.sum() == pytest.approx(body.area, rel=1e-9)
