@@ -228,7 +228,15 @@ def _safe_inv(x):
     return 1.0 / x
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
+def _pick(k, x, y, z):
+    """Component k of (x, y, z) with selects (cheaper than indexing a tuple at run time)."""
+    return x if k == 0 else (y if k == 1 else z)
+
+
+# error_model="numpy": divisions skip Python's zero check (no divisor here can be zero: det == 0 is
+# rejected before dividing, and the dominant component of a unit direction is >= 1/sqrt(3))
+@njit(cache=True, error_model="numpy")
 def closest_hit(ox, oy, oz, dx, dy, dz, tmax, skip, nodes, first, count, tris, stack, stack_t):
     """Nearest triangle hit by the ray o + t d, 0 < t < tmax, ignoring triangle `skip` (the one the ray
     leaves from). Watertight: a ray through a shared edge or vertex hits at least one of its triangles.
@@ -246,14 +254,11 @@ def closest_hit(ox, oy, oz, dx, dy, dz, tmax, skip, nodes, first, count, tris, s
         kz = 2
     kx = (kz + 1) % 3
     ky = (kx + 1) % 3
-    d = (dx, dy, dz)
-    dkz = d[kz]
+    dkz = _pick(kz, dx, dy, dz)
     if dkz < 0.0:
         kx, ky = ky, kx
-    dkx, dky = d[kx], d[ky]
-    sx, sy, sz = dkx / dkz, dky / dkz, 1.0 / dkz
-    o = (ox, oy, oz)
-    okx, oky, okz = o[kx], o[ky], o[kz]
+    sx, sy, sz = _pick(kx, dx, dy, dz) / dkz, _pick(ky, dx, dy, dz) / dkz, 1.0 / dkz
+    okx, oky, okz = _pick(kx, ox, oy, oz), _pick(ky, ox, oy, oz), _pick(kz, ox, oy, oz)
 
     best_t, best = tmax, -1
     if _slab(ox, oy, oz, ix, iy, iz, fx, fy, fz, nodes, 0, best_t) == np.inf:

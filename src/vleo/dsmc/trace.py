@@ -116,7 +116,8 @@ def field_segment(px, py, pz, dx, dy, dz, t_end, dwell_per_m, vx, vy, vz, fld, g
             break
 
 
-@njit(cache=True, parallel=True)
+# error_model="numpy": no Python zero-division checks in the hot loop (speeds are never zero)
+@njit(cache=True, parallel=True, error_model="numpy")
 def trace_chunk(p0, p1, seed, n_per_batch, n_batches, n_slots,
                 grp_species, grp_face, grp_offset, grp_weight,
                 box_lo, box_hi, drift, masses, c_gas, c_wall, alpha_t, g, ref_point,
