@@ -23,6 +23,7 @@ from .trace import (N_FIELD, N_STATS, N_TRI, ST_CAP, ST_EXITED, ST_HIT_PARTICLES
                     ST_MAX_HITS, ST_MULTI, ST_RAYS, trace_chunk)
 
 MAX_SLOTS = 16  # work slots (fixed, so results do not depend on the thread count)
+SLOT_TALLY_BYTES = 64 * 2**20
 N_CHUNKS = 16  # kernel calls per run (progress bar steps); fixed for the same reason
 DEFAULT_MAX_REFLECTIONS = 100_000
 
@@ -172,8 +173,10 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface, n_particles: int, seed: in
     moment_point = np.asarray(moment_point, float)
 
     convex = bool(convex_shortcut) and bool(tm.is_convex)
-    n_slots = min(batches, MAX_SLOTS)
+    # slots: fixed by the inputs only (never by the thread count); fewer on huge meshes so that the
+    # per-slot triangle tallies stay within SLOT_TALLY_BYTES
     n_tri = len(tm.faces)
+    n_slots = int(min(batches, MAX_SLOTS, max(2, SLOT_TALLY_BYTES // (n_tri * N_TRI * 8))))
     n_species = len(atm.species)
     b_force = np.zeros((batches, n_species, 3))
     b_moment = np.zeros((batches, 3))
