@@ -1,7 +1,6 @@
 """Sphere drag against the closed forms (diffuse, specular; single species and the paper's mixture) and
 against Sentman's exact panel integral over the same faceted mesh."""
 
-import numpy as np
 import pytest
 import trimesh
 
