@@ -39,6 +39,8 @@ def test_dsmc_cli_writes_contract_json(stl, tmp_path):
     assert surf["fx_N"].sum() == pytest.approx(r["force_N"][0], rel=1e-9)
     prof = np.genfromtxt(tmp_path / "p.csv", delimiter=",", names=True)
     assert prof["drag_N"].sum() == pytest.approx(r["drag_N"], rel=1e-9)
+    front = prof["fd_per_area_Pa"][0]
+    assert 0 < prof["fd_per_area_stderr_Pa"][0] < 0.1 * front  # batch error bars of F_d/A
     assert prof["area_m2"].sum() == pytest.approx(trimesh.load_mesh(stl / "body.stl").area, rel=1e-9)
     assert prof["area_m2"][0] > prof["area_m2"][1]  # the front slice holds the nose disc
 

@@ -199,7 +199,7 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface, n_particles: int, seed: in
     proj = tm.vertices @ u
     prof_s0 = float(proj.min())
     prof_edges = np.linspace(0.0, float(proj.max()) - prof_s0, int(profile_bins) + 1)
-    s_prof = np.zeros((n_slots, int(profile_bins)))
+    b_prof = np.zeros((batches, int(profile_bins)))  # per batch: error bars of F_d/A along the body
 
     old_threads = numba.get_num_threads()
     if threads is not None:
@@ -218,7 +218,7 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface, n_particles: int, seed: in
                         bvh.normal, bool(convex), nudge, int(max_reflections),
                         b_force, b_moment, b_heat, b_stats, b_dev, s_tri,
                         field is not None, glo, gcell, zlo, zhi, s_field,
-                        u, prof_s0, float(prof_edges[1]), s_prof)
+                        u, prof_s0, float(prof_edges[1]), b_prof)
             if progress:
                 _progress(j + 1, len(edges) - 1, t_trace)
     finally:
@@ -245,7 +245,8 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface, n_particles: int, seed: in
     per_face[bvh.tri_index] = tri
     surf = SurfaceTally(tm.triangles_center, tm.face_normals, tm.area_faces, per_face[:, :3], per_face[:, 3],
                         per_face[:, 4])
-    profile = DragProfile(prof_edges, s_prof.sum(axis=0) / batches, slice_areas(tm, u, prof_edges + prof_s0))
+    prof_mean, prof_err = mean_err(b_prof)
+    profile = DragProfile(prof_edges, prof_mean, slice_areas(tm, u, prof_edges + prof_s0), prof_err)
     flow = None
     if field is not None:
         flow = FlowField.from_tally(s_field.sum(axis=0), glo, gcell, zlo, zhi, batches,

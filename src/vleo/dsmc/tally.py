@@ -87,16 +87,25 @@ class DragProfile:
     edges_m: np.ndarray
     drag_N: np.ndarray
     area_m2: np.ndarray
+    drag_stderr_N: np.ndarray | None = None
 
     @property
     def fd_per_area_Pa(self) -> np.ndarray:
         with np.errstate(invalid="ignore", divide="ignore"):
             return np.where(self.area_m2 > 0, self.drag_N / self.area_m2, np.nan)
 
+    @property
+    def fd_per_area_stderr_Pa(self) -> np.ndarray:
+        err = np.zeros_like(self.drag_N) if self.drag_stderr_N is None else self.drag_stderr_N
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.where(self.area_m2 > 0, err / self.area_m2, np.nan)
+
     def write(self, path) -> None:
+        """CSV: x_lo_m, x_hi_m, x_mid_m, drag_N, drag_stderr_N, area_m2, fd_per_area_Pa, fd_per_area_stderr_Pa."""
         e = self.edges_m
+        err = np.zeros_like(self.drag_N) if self.drag_stderr_N is None else self.drag_stderr_N
+        cols = [e[:-1], e[1:], 0.5 * (e[:-1] + e[1:]), self.drag_N, err, self.area_m2, self.fd_per_area_Pa,
+                self.fd_per_area_stderr_Pa]
+        head = "x_lo_m,x_hi_m,x_mid_m,drag_N,drag_stderr_N,area_m2,fd_per_area_Pa,fd_per_area_stderr_Pa"
         with atomic_path(path) as tmp:
-            np.savetxt(tmp, np.column_stack([e[:-1], e[1:], 0.5 * (e[:-1] + e[1:]), self.drag_N, self.area_m2,
-                                             self.fd_per_area_Pa]),
-                       delimiter=",", header="x_lo_m,x_hi_m,x_mid_m,drag_N,area_m2,fd_per_area_Pa", comments="",
-                       fmt="%.9e")
+            np.savetxt(tmp, np.column_stack(cols), delimiter=",", header=head, comments="", fmt="%.9e")

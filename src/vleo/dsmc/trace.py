@@ -123,7 +123,7 @@ def trace_chunk(p0, p1, seed, n_per_batch, n_batches, n_slots,
                 box_lo, box_hi, drift, masses, c_gas, c_wall, alpha_t, g, ref_point,
                 nodes, first, count, tris, normal, convex, nudge, max_reflections,
                 b_force, b_moment, b_heat, b_stats, b_speed_dev, s_tri,
-                do_field, glo, gcell, zlo, zhi, s_field, flow_dir, prof_s0, prof_ds, s_prof):
+                do_field, glo, gcell, zlo, zhi, s_field, flow_dir, prof_s0, prof_ds, b_prof):
     """Trace particles p0..p1-1 of every batch (particle p of batch b has id b * n_per_batch + p)."""
     n_groups = grp_species.shape[0]
     for s in prange(n_slots):
@@ -131,8 +131,7 @@ def trace_chunk(p0, p1, seed, n_per_batch, n_batches, n_slots,
         stack_t = np.empty(64)
         tri_t = s_tri[s]
         fld = s_field[s]
-        prof = s_prof[s]
-        n_prof = prof.shape[0]
+        n_prof = b_prof.shape[1]
         for b in range(s, n_batches, n_slots):
             mx = my = mz = 0.0
             heat = 0.0
@@ -216,7 +215,7 @@ def trace_chunk(p0, p1, seed, n_per_batch, n_batches, n_slots,
                         # drag along the body: bin the hit by its distance from the nose along the flow
                         ib = int((hx * flow_dir[0] + hy * flow_dir[1] + hz * flow_dir[2] - prof_s0) / prof_ds)
                         ib = min(max(ib, 0), n_prof - 1)
-                        prof[ib] += jx * flow_dir[0] + jy * flow_dir[1] + jz * flow_dir[2]
+                        b_prof[b, ib] += jx * flow_dir[0] + jy * flow_dir[1] + jz * flow_dir[2]
                         hits += 1
                         n_hits += 1
                         if hits >= max_reflections:
