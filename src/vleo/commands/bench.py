@@ -11,6 +11,8 @@ def add_parser(sub):
     p.add_argument("--particles", type=int, default=1_000_000)
     p.add_argument("--threads", type=int, default=2)
     p.add_argument("--sphere-subdivisions", type=int, default=6, help="icosphere level (6: 81920 triangles)")
+    p.add_argument("--no-convex-shortcut", action="store_true",
+                   help="cast the exit ray after a reflection even on convex bodies (every ray the physics needs)")
     p.add_argument("--out", default=None, help="write the figures as JSON")
     p.set_defaults(func=run)
 
@@ -22,7 +24,8 @@ def run(args) -> int:
         raise VleoInputError(f"--particles must be >= 10000 for a meaningful benchmark, got {args.particles}")
     if not 1 <= args.sphere_subdivisions <= 7:
         raise VleoInputError(f"--sphere-subdivisions must be in 1..7, got {args.sphere_subdivisions}")
-    rows = run_benchmark(args.particles, args.threads, args.sphere_subdivisions)
+    rows = run_benchmark(args.particles, args.threads, args.sphere_subdivisions,
+                         convex_shortcut=not args.no_convex_shortcut)
     print(markdown(rows))
     if args.out:
         write_json(args.out, rows)

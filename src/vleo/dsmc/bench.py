@@ -83,13 +83,15 @@ def injection_rays(mesh, atm: Atmosphere, n: int, seed: int = 0, aoa_deg: float 
                            drift, atm.thermal_speeds)
 
 
-def bench_mesh(name, mesh, n_particles: int, threads: int, surface: Surface, repeats: int = 3) -> dict:
+def bench_mesh(name, mesh, n_particles: int, threads: int, surface: Surface, repeats: int = 3,
+               convex_shortcut: bool = True) -> dict:
     atm = Atmosphere.paper_350km()
     bvh = build_bvh(mesh.vertices, mesh.faces)
     run_dsmc(mesh, atm, surface, 10_000, seed=0, threads=threads, bvh=bvh)  # warm-up (loads/compiles kernels)
     best = None
     for r in range(repeats):
-        res = run_dsmc(mesh, atm, surface, n_particles, seed=r, threads=threads, bvh=bvh)
+        res = run_dsmc(mesh, atm, surface, n_particles, seed=r, threads=threads, bvh=bvh,
+                       convex_shortcut=convex_shortcut)
         if best is None or res.trace_s < best.trace_s:
             best = res
     # the rays the physics needs: each particle's first flight and one flight after every reflection
@@ -140,7 +142,7 @@ def bench_mesh(name, mesh, n_particles: int, threads: int, surface: Surface, rep
 
 
 def run_benchmark(n_particles: int = 1_000_000, threads: int = 2, sphere_subdivisions: int = 6,
-                  alpha_t: float = 0.95, g: float = 0.95) -> list[dict]:
+                  alpha_t: float = 0.95, g: float = 0.95, convex_shortcut: bool = True) -> list[dict]:
     surface = Surface(alpha_t, g)
     try:  # the study's reference body, as the workflow meshes it
         from ..geometry.build import reference_body
@@ -153,11 +155,13 @@ def run_benchmark(n_particles: int = 1_000_000, threads: int = 2, sphere_subdivi
     meshes = [(ref_name, ref),
               (f"icosphere subdiv {sphere_subdivisions}",
                trimesh.creation.icosphere(subdivisions=sphere_subdivisions, radius=0.25))]
-    return [bench_mesh(name, m, n_particles, threads, surface) for name, m in meshes]
+    return [bench_mesh(name, m, n_particles, threads, surface, convex_shortcut=convex_shortcut)
+            for name, m in meshes]
 
 
 def markdown(rows: list[dict]) -> str:
     cols = [("mesh", "{}"), ("triangles", "{}"), ("threads", "{}"), ("particles", "{:.3g}"), ("rays", "{:.3g}"),
+            ("rays_cast", "{:.3g}"),
             ("dsmc_s", "{:.3f}"), ("dsmc_particles_per_s", "{:.3g}"), ("dsmc_rays_per_s", "{:.3g}"),
             ("bvh_rays_per_s", "{:.3g}"), ("embree_rays_per_s", "{:.3g}"), ("dsmc_over_embree", "{:.2f}")]
     head = "| " + " | ".join(c for c, _ in cols) + " |"
