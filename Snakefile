@@ -37,6 +37,7 @@ rule all:
         rules.atmosphere_tables.output,
         rules.aggregate_tables.output,
         rules.paper_comparison.output,
+        rules.better_designs.output,
         figure_targets(),
         field_targets(),
     default_target: True

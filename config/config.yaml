@@ -54,14 +54,25 @@ mesh:
 dsmc:
   seed: 20240601
   batches: 32
-  particles:
-    reference: 2000000
-    optimised: 2000000
-    ring: 2000000
-    aoa: 2000000
+  # Each case runs until its C_d error bar reaches the target: a pilot run estimates the error, which falls
+  # as 1/sqrt(N), and sets N within [min_particles, max_particles]. 0 = fixed budgets (`particles`).
+  target_cd_rel_stderr: 0.0015
+  pilot_particles: 100000
+  min_particles: 200000
+  max_particles: 20000000
+  particles:                       # fixed budgets per case and group, used when target_cd_rel_stderr is 0
+    reference: 1000000
+    optimised: 1000000
+    ring: 4000000
+    aoa: 1000000
+  field_particles: 1000000         # flow-field maps (separate runs)
   # cases that also get density/velocity maps, as body:alpha_T=g[:aoa] (the paper's Figs. 13-17)
   field: ["reference:0.95", "opt-a-t0-s0.95:0.95", "opt-a-t25-s0.95:0.95", "opt-a-t25-s0.95:0.95:4", "ring2:0.95", "ring2:0.00"]
   field_cells: [160, 64]
 
 lifetime:
   altitude_km: 350.0
+
+better_designs:                  # beyond the paper: optimise the 3D body's drag, check in DSMC
+  shapes: [a, c]
+  tails: [0, 25]

@@ -20,10 +20,19 @@ mesh:
 
 dsmc:
   batches: 8
+  target_cd_rel_stderr: 0.01
+  pilot_particles: 10000
+  min_particles: 20000
+  max_particles: 100000
   particles:
     reference: 40000
     optimised: 40000
     ring: 40000
     aoa: 40000
+  field_particles: 40000
   field: ["reference:0.95"]
   field_cells: [40, 16]
+
+better_designs:
+  shapes: [a]
+  tails: [25]

@@ -81,9 +81,9 @@ def test_nothing_left_to_do_and_config_change_reruns_only_dependents(workdir):
     dry = subprocess.run(SNAKEMAKE + ["-n", "--configfile", "config/test.yaml"], cwd=workdir,
                          capture_output=True, text=True)
     assert dry.returncode == 0 and "Nothing to be done" in dry.stdout + dry.stderr
-    # a new particle budget for the rings touches only the ring DSMC cases and what aggregates them
+    # a new mass changes beta and lifetime, not the drag: no optimisation, mesh or DSMC job reruns
     cfg = yaml.safe_load((workdir / "config/test.yaml").read_text())
-    cfg["dsmc"]["particles"]["ring"] += 8
+    cfg["body"] = {"mass_kg": 5.0}
     (workdir / "config/changed.yaml").write_text(yaml.safe_dump(cfg))
     dry = subprocess.run(SNAKEMAKE + ["-n", "--configfile", "config/changed.yaml"], cwd=workdir,
                          capture_output=True, text=True)
@@ -91,8 +91,8 @@ def test_nothing_left_to_do_and_config_change_reruns_only_dependents(workdir):
     assert dry.returncode == 0, out[-3000:]
     jobs = dict(line.split()[:2] for line in out.splitlines()
                 if len(line.split()) == 2 and line.split()[1].isdigit() and not line.startswith("total"))
-    assert jobs.get("dsmc") == "2", out[-3000:]  # ring2 at 0.95 and 0.00
-    assert "optimise_profile" not in jobs and "mesh_optimised" not in jobs and "mesh_ring" not in jobs
+    assert int(jobs.get("lifetime", 0)) == len(study_cases(_merged_config()["grid"])), out[-3000:]
+    assert not {"dsmc", "dsmc_field", "optimise_profile", "mesh_optimised", "mesh_ring", "mesh_reference"} & set(jobs)
 
 
 def test_single_case_rebuilds_alone(workdir):

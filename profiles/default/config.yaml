@@ -5,3 +5,4 @@ keep-going: true
 printshellcmds: false
 show-failed-logs: true
 latency-wait: 5
+scheduler: greedy

@@ -39,6 +39,22 @@ def case_record(case_id: str, body_id: str, dsmc: dict, mesh_meta: dict, mass_kg
     }
 
 
+def write_case_record(dsmc_json, mesh_json, out_json, body_id: str, mass_kg: float, altitude_km: float,
+                      log_path=None) -> dict:
+    """The workflow's lifetime step: DSMC result + mesh facts -> beta, lifetime (one all_cases row)."""
+    from pathlib import Path
+
+    from .io import read_json, write_json
+
+    record = case_record(f"{body_id}_{Path(out_json).stem}", body_id, read_json(dsmc_json), read_json(mesh_json),
+                         mass_kg, altitude_km)
+    write_json(out_json, record)
+    if log_path:
+        Path(log_path).write_text(f"{record['case']}: beta = {record['beta_kg_m2']:.3f} kg/m^2, "
+                                  f"t_L = {record['lifetime_d']:.3f} d\n")
+    return record
+
+
 def _is_baseline(df: pd.DataFrame) -> pd.Series:
     return ((df["body_id"] == BASELINE[0]) & np.isclose(df["alpha_t"], BASELINE[1])
             & np.isclose(df["g"], BASELINE[2]) & np.isclose(df["aoa_deg"], BASELINE[3]))

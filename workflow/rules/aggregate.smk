@@ -60,3 +60,44 @@ rule paper_comparison:
     threads: 1
     script:
         "../scripts/paper_comparison.py"
+
+
+rule better_designs:
+    """Beyond the paper: designs optimised for the 3D body's Sentman drag, flown in DSMC beside the
+    paper-objective designs of the same shape and tail."""
+    input:
+        all_cases=rules.aggregate_tables.output.all_cases,
+        atmosphere=f"{RESULTS}/atmosphere.json",
+    params:
+        surfaces=config["grid"]["surfaces"],
+        shapes=config["better_designs"]["shapes"],
+        tails=config["better_designs"]["tails"],
+        particles=config["dsmc"]["particles"]["optimised"],
+        seed=config["dsmc"]["seed"],
+        batches=config["dsmc"]["batches"],
+        mesh=MESH_PARAMS,
+        mass_kg=config["body"]["mass_kg"],
+        altitude_km=config["lifetime"]["altitude_km"],
+        optimise=dict(
+            n_sections=config["optimise"]["n_sections"],
+            gas_model=config["optimise"]["gas_model"],
+            volume_m3=config["body"]["volume_m3"],
+            length_m=config["body"]["length_m"],
+            tail_angle_deg=config["body"]["tail_angle_deg"],
+            wall_temperature_K=config["body"]["wall_temperature_K"],
+        ),
+    output:
+        csv=f"{RESULTS}/tables/better_designs.csv",
+        md=report(
+            f"{RESULTS}/tables/better_designs.md",
+            caption="../report/tables.rst",
+            category="Tables",
+            labels={"table": "better designs (3D objective)"},
+        ),
+    log:
+        f"{RESULTS}/logs/better_designs.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/better_designs.tsv"
+    threads: 2
+    script:
+        "../scripts/better_designs.py"

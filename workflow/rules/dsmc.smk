@@ -1,5 +1,7 @@
 def _particles(wildcards):
-    """Particle budget of the case's group (config dsmc.particles)."""
+    """Fixed particle budget of the case's group (config dsmc.particles, when no target error is set)."""
+    if config["dsmc"]["target_cd_rel_stderr"] > 0:
+        return 0  # budgets come from the target error bar; a constant keeps params from triggering reruns
     p = config["dsmc"]["particles"]
     if float(wildcards.aoa) != 0.0:
         return p["aoa"]
@@ -18,6 +20,10 @@ rule dsmc:
         atmosphere=f"{RESULTS}/atmosphere.json",
     params:
         particles=_particles,
+        target_cd_rel_stderr=config["dsmc"]["target_cd_rel_stderr"],
+        pilot_particles=config["dsmc"]["pilot_particles"],
+        min_particles=config["dsmc"]["min_particles"],
+        max_particles=config["dsmc"]["max_particles"],
         seed=config["dsmc"]["seed"],
         batches=config["dsmc"]["batches"],
         wall_temperature_K=config["body"]["wall_temperature_K"],
@@ -28,7 +34,9 @@ rule dsmc:
         f"{RESULTS}/logs/dsmc/{{body}}/at{{alpha}}_g{{g}}_aoa{{aoa}}.log",
     benchmark:
         f"{RESULTS}/benchmarks/dsmc/{{body}}/at{{alpha}}_g{{g}}_aoa{{aoa}}.tsv"
-    threads: 2
+    # one thread per job: on a grid, two single-threaded jobs overlap their start-up (same numbers at any
+    # thread count; use --set-threads dsmc=N to speed up a single case)
+    threads: 1
     resources:
         mem_mb=2000,
         runtime=30,
@@ -43,7 +51,7 @@ rule dsmc_field:
         meta=f"{RESULTS}/meshes/{{body}}.json",
         atmosphere=f"{RESULTS}/atmosphere.json",
     params:
-        particles=config["dsmc"]["particles"]["reference"],
+        particles=config["dsmc"]["field_particles"],
         seed=config["dsmc"]["seed"],
         batches=config["dsmc"]["batches"],
         cells=config["dsmc"]["field_cells"],

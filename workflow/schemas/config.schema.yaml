@@ -94,15 +94,20 @@ properties:
     properties:
       seed: {type: integer, minimum: 0, default: 20240601}
       batches: {type: integer, minimum: 2, maximum: 4096, default: 32}
+      target_cd_rel_stderr: {type: number, minimum: 0, exclusiveMaximum: 1, default: 0.0015}
+      pilot_particles: {type: integer, minimum: 1000, default: 100000}
+      min_particles: {type: integer, minimum: 1000, default: 200000}
+      max_particles: {type: integer, minimum: 1000, default: 20000000}
       particles:
         type: object
         default: {}
         additionalProperties: false
         properties:
-          reference: {type: integer, minimum: 1000, default: 2000000}
-          optimised: {type: integer, minimum: 1000, default: 2000000}
-          ring: {type: integer, minimum: 1000, default: 2000000}
-          aoa: {type: integer, minimum: 1000, default: 2000000}
+          reference: {type: integer, minimum: 1000, default: 1000000}
+          optimised: {type: integer, minimum: 1000, default: 1000000}
+          ring: {type: integer, minimum: 1000, default: 4000000}
+          aoa: {type: integer, minimum: 1000, default: 1000000}
+      field_particles: {type: integer, minimum: 1000, default: 1000000}
       field:
         type: array
         items: {type: string, pattern: "^(reference|ring[123]|opt-[abc]-t(0|25|50|75)-s[01]\\.\\d\\d):[01]\\.\\d\\d(:\\d+(\\.\\d+)?)?$"}
@@ -114,3 +119,10 @@ properties:
     additionalProperties: false
     properties:
       altitude_km: {type: number, minimum: 100, maximum: 1000, default: 350.0}
+  better_designs:
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      shapes: {type: array, items: {type: string, enum: [a, b, c]}, default: [a, c]}
+      tails: {type: array, items: {type: integer, enum: [0, 25, 50, 75]}, default: [0, 25]}

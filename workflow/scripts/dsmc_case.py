@@ -1,6 +1,7 @@
 """Adapter: one body at one (alpha_T, g, aoa) -> DSMC result JSON + F_d/A along the body."""
 from vleo.atmosphere import Atmosphere
 from vleo.dsmc import load_mesh, run_dsmc
+from vleo.dsmc.precision import run_dsmc_to_precision
 from vleo.io import read_json, write_json
 from vleo.snakemake_support import setup
 from vleo.surface import Surface
@@ -9,12 +10,19 @@ log = setup(snakemake)
 w, p = snakemake.wildcards, snakemake.params
 mesh_meta = read_json(snakemake.input.meta)
 surface = Surface(float(w.alpha), float(w.g), p.wall_temperature_K)
-res = run_dsmc(load_mesh(snakemake.input.mesh), Atmosphere.from_table(read_json(snakemake.input.atmosphere)), surface,
-               n_particles=int(p.particles), seed=int(p.seed), aoa_deg=float(w.aoa),
-               a_ref_m2=float(mesh_meta["a_ref_m2"]),  # A_ref of the aligned body, also at angle of attack
-               threads=snakemake.threads, batches=int(p.batches), progress=False)
+mesh = load_mesh(snakemake.input.mesh)
+atm = Atmosphere.from_table(read_json(snakemake.input.atmosphere))
+common = dict(seed=int(p.seed), aoa_deg=float(w.aoa), threads=snakemake.threads, batches=int(p.batches),
+              a_ref_m2=float(mesh_meta["a_ref_m2"]))  # A_ref of the aligned body, also at angle of attack
+if p.target_cd_rel_stderr > 0:
+    res, budget = run_dsmc_to_precision(mesh, atm, surface, p.target_cd_rel_stderr, int(p.pilot_particles),
+                                        int(p.min_particles), int(p.max_particles), **common)
+else:
+    res, budget = run_dsmc(mesh, atm, surface, int(p.particles), **common), {"fixed_particles": int(p.particles)}
 out = res.to_dict()
-out.update(body=w.body, mesh=str(snakemake.input.mesh))
+out.update(body=w.body, mesh=str(snakemake.input.mesh), particle_budget=budget)
+if budget.get("pilot_particles", res.n_particles) != res.n_particles:
+    out["wall_s"] += budget["pilot_wall_s"]  # the case's cost includes its pilot run
 log.info("%s at %s/%s aoa %s: Cd = %.4f +- %.4f, drag = %.5g N, Kn = %.3g, %.1f s",
          w.body, w.alpha, w.g, w.aoa, res.cd, res.cd_stderr, res.drag_N, res.knudsen, res.wall_s)
 res.profile.write(snakemake.output.fdx)

@@ -1,0 +1,34 @@
+"""Particle budgets from a target error bar: a pilot run estimates the relative standard error of C_d,
+which falls as 1/sqrt(N), so N = N_pilot (rel_pilot / target)^2 reaches the target. Deterministic for a
+seed (the pilot and the final run are both seeded), hence the same at any thread count."""
+
+from __future__ import annotations
+
+import math
+
+from ..errors import VleoInputError
+from .api import DsmcResult, run_dsmc
+
+
+def particles_for_target(rel_pilot: float, n_pilot: int, target_rel: float, n_min: int, n_max: int) -> int:
+    """Smallest N whose expected relative error is `target_rel`, clipped to [n_min, n_max]."""
+    if not 0 < target_rel < 1:
+        raise VleoInputError(f"target relative error must be in (0, 1), got {target_rel!r}")
+    if n_min > n_max:
+        raise VleoInputError(f"min_particles {n_min} exceeds max_particles {n_max}")
+    need = n_pilot * (rel_pilot / target_rel) ** 2 if rel_pilot > 0 else n_min
+    return int(min(max(math.ceil(need), n_min), n_max))
+
+
+def run_dsmc_to_precision(mesh, atm, surface, target_rel: float, n_pilot: int, n_min: int, n_max: int,
+                          **kwargs) -> tuple[DsmcResult, dict]:
+    """Pilot run, then the run with the particle count that reaches `target_rel` on C_d (relative
+    standard error). Returns the final result and a record of the budget decision."""
+    pilot = run_dsmc(mesh, atm, surface, n_pilot, **kwargs)
+    rel = pilot.cd_stderr / abs(pilot.cd) if pilot.cd else float("inf")
+    n = particles_for_target(rel, pilot.n_particles, target_rel, n_min, n_max)
+    final = pilot if n <= pilot.n_particles else run_dsmc(mesh, atm, surface, n, **kwargs)
+    budget = {"target_cd_rel_stderr": target_rel, "pilot_particles": pilot.n_particles,
+              "pilot_cd_rel_stderr": rel, "chosen_particles": n, "min_particles": n_min, "max_particles": n_max,
+              "cap_reached": n >= n_max, "pilot_wall_s": pilot.wall_s}
+    return final, budget
