@@ -32,6 +32,19 @@ include: "workflow/rules/figures.smk"
 report: "workflow/report/workflow.rst"
 
 
+# light steps run on the submitting host under a cluster executor (see profiles/slurm)
+localrules:
+    all,
+    atmosphere_tables,
+    lifetime,
+    aggregate_tables,
+    paper_comparison,
+    figure_profiles,
+    figure_shapes,
+    figure_fd_over_x,
+    figure_study,
+
+
 rule all:
     input:
         rules.atmosphere_tables.output,

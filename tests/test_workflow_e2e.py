@@ -110,3 +110,16 @@ def test_typo_in_config_fails_before_any_job(workdir, tmp_path):
     res = subprocess.run(SNAKEMAKE + ["-n", "--configfile", str(bad)], cwd=workdir, capture_output=True, text=True)
     assert res.returncode != 0
     assert "particels" in res.stdout + res.stderr
+
+
+def test_paper_comparison_bands_that_the_reduced_run_resolves(workdir):
+    # The reduced run's error bars (< 1 %) resolve the 5 % band on the reference C_d A_ref and the sign of the
+    # ring (2) lifetime change; both must hold (issue: reproduction).
+    table = pd.read_csv(workdir / "results/tables/paper_comparison.csv")
+    cda = table[table["item"].str.contains("T6 reference") & table["item"].str.contains("C_d A_ref")]
+    assert len(cda) == 2 and (cda["within_band"] == "yes").all(), cda.to_string()
+    assert (cda["vleo_stderr"] / cda["vleo"] < 0.01).all()
+    ring0 = table[table["item"] == "T9 ring (2) 0.00: Δt_L / %"]
+    assert len(ring0) == 1 and ring0["within_band"].iloc[0] == "yes"
+    md = (workdir / "results/tables/paper_comparison.md").read_text()
+    assert "Design recommendations" in md and "within band" in md

@@ -136,3 +136,24 @@ def comparison_markdown(table: pd.DataFrame, title: str = "Paper vs vleo") -> st
     for row in table.itertuples(index=False):
         lines.append("| " + " | ".join(fmt(v) for v in row) + " |")
     return "\n".join(lines) + "\n"
+
+
+PAPER_RECOMMENDATION = {0.95: "opt-a-t25", 0.80: "opt-a-t25", 0.65: "opt-c-t25", 0.0: "ring2"}
+
+
+def recommendations(df: pd.DataFrame) -> pd.DataFrame:
+    """Design recommendation per surface from our numbers: the longest-lived aligned body designed for
+    (optimised) or flown at (reference, rings) that surface, beside the paper's recommendation."""
+    aligned = df[np.isclose(df["aoa_deg"], 0.0) & np.isclose(df["alpha_t"], df["g"])]
+    own = aligned[(aligned["body"] != "optimised") | np.isclose(aligned["design_surface"], aligned["alpha_t"])]
+    rows = []
+    for s in sorted(own["alpha_t"].round(2).unique(), reverse=True):
+        at = own[np.isclose(own["alpha_t"], s)]
+        best = at.loc[at["lifetime_d"].idxmax()]
+        short = best.body_id.rsplit("-s", 1)[0] if best.body == "optimised" else best.body_id
+        paper_pick = PAPER_RECOMMENDATION.get(round(float(s), 2), "")
+        rows.append({"alpha_t=g": fmt_surface(s), "vleo_best": short, "dlifetime_pct": best.dlifetime_pct,
+                     "dlifetime_stderr_pct": best.dlifetime_stderr_pct, "candidates": len(at),
+                     "paper_recommendation": paper_pick,
+                     "same": ("yes" if short == paper_pick else "NO") if paper_pick else ""})
+    return pd.DataFrame(rows)

@@ -96,7 +96,7 @@ properties:
       batches: {type: integer, minimum: 2, maximum: 4096, default: 32}
       target_cd_rel_stderr: {type: number, minimum: 0, exclusiveMaximum: 1, default: 0.0015}
       pilot_particles: {type: integer, minimum: 1000, default: 100000}
-      min_particles: {type: integer, minimum: 1000, default: 200000}
+      min_particles: {type: integer, minimum: 1000, default: 400000}
       max_particles: {type: integer, minimum: 1000, default: 20000000}
       particles:
         type: object

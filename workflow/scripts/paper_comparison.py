@@ -3,13 +3,16 @@ import logging
 
 import pandas as pd
 
-from vleo.comparison import comparison_markdown, comparison_table
+from vleo.comparison import comparison_markdown, comparison_table, recommendations
 from vleo.io import atomic_path
+from vleo.tables import to_markdown
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO)
-table = comparison_table(pd.read_csv(snakemake.input.all_cases), snakemake.params.aoa_surface)
+df = pd.read_csv(snakemake.input.all_cases)
+table = comparison_table(df, snakemake.params.aoa_surface)
 with atomic_path(snakemake.output.csv) as tmp:
     table.to_csv(tmp, index=False)
 with atomic_path(snakemake.output.md) as tmp:
-    tmp.write_text(comparison_markdown(table))
+    tmp.write_text(comparison_markdown(table) + "\n## Design recommendations from our numbers\n\n"
+                   + to_markdown(recommendations(df)))
 logging.info("%d of %d rows within band", (table["within_band"] == "yes").sum(), len(table))
