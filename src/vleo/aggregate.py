@@ -85,8 +85,12 @@ def _at(df, body_id=None, surface=None, aoa=0.0, **eq):
     return df[m]
 
 
-def _pm(value, err, fmt=".3g"):
-    return f"{value:{fmt}} ± {err:.2g}"
+def paper_rows(df, table: dict, body_id: str):
+    """(surface, paper values, our aligned row) for each surface of a paper table that the run has."""
+    for s, ref in table.items():
+        r = _at(df, body_id, s)
+        if not r.empty:
+            yield s, ref, r.iloc[0]
 
 
 def baseline_lifetime(df) -> float:
@@ -95,11 +99,7 @@ def baseline_lifetime(df) -> float:
 
 def table6_reference(df) -> pd.DataFrame:
     rows = []
-    for s, ref in paper.TABLE6_REFERENCE.items():
-        r = _at(df, "reference", s)
-        if r.empty:
-            continue
-        r = r.iloc[0]
+    for s, ref, r in paper_rows(df, paper.TABLE6_REFERENCE, "reference"):
         rows.append({"alpha_t=g": fmt_surface(s), "a_ref_m2": r.a_ref_m2, "paper_a_ref_m2": ref["a_ref_m2"],
                      "cd": r.cd, "cd_stderr": r.cd_stderr, "paper_cd": ref["cd"],
                      "cda_m2": r.cda_m2, "paper_cda_m2": ref["cd"] * ref["a_ref_m2"],
@@ -144,11 +144,7 @@ def table_best(df, tail: int) -> pd.DataFrame:
 def table9_ring(df, ring: str = "ring2") -> pd.DataFrame:
     t0 = baseline_lifetime(df)
     rows = []
-    for s, ref in paper.TABLE9_RING2.items():
-        r = _at(df, ring, s)
-        if r.empty:
-            continue
-        r = r.iloc[0]
+    for s, ref, r in paper_rows(df, paper.TABLE9_RING2, ring):
         rows.append({"alpha_t=g": fmt_surface(s), "a_ref_m2": r.a_ref_m2, "paper_a_ref_m2": ref["a_ref_m2"],
                      "cd": r.cd, "cd_stderr": r.cd_stderr, "paper_cd": ref["cd"],
                      "beta_kg_m2": r.beta_kg_m2, "paper_beta_kg_m2": ref["beta_kg_m2"],

@@ -7,7 +7,7 @@ import numpy as np
 import pandas as pd
 
 from . import paper
-from .aggregate import _at, aoa_table, best_design
+from .aggregate import aoa_table, best_design, paper_rows
 from .study import fmt_surface
 
 COLUMNS = ["item", "paper", "vleo", "vleo_stderr", "difference", "band", "within_band"]
@@ -35,11 +35,7 @@ def _pp_row(item, paper_value, ours, err, pp, one_sided=False):
 def comparison_table(df: pd.DataFrame, aoa_surface: float = 0.95) -> pd.DataFrame:
     rows = []
     # Table 6: reference body
-    for s, ref in paper.TABLE6_REFERENCE.items():
-        r = _at(df, "reference", s)
-        if r.empty:
-            continue
-        r = r.iloc[0]
+    for s, ref, r in paper_rows(df, paper.TABLE6_REFERENCE, "reference"):
         rows.append(_rel_row(f"T6 reference {fmt_surface(s)}: C_d A_ref / m²", ref["cd"] * ref["a_ref_m2"],
                              r.cda_m2, r.cda_stderr_m2, 0.05))
         rows.append(_rel_row(f"T6 reference {fmt_surface(s)}: C_d (own A_ref = {r.a_ref_m2:.3g} m²)", ref["cd"],
@@ -88,11 +84,7 @@ def comparison_table(df: pd.DataFrame, aoa_surface: float = 0.95) -> pd.DataFram
         rows.append(_rel_row(f"claim rings at ≥ 0.65: largest loss / % ({worst.body_id} {worst.alpha_t:.2f})",
                              paper.RINGS_MAX_LOSS_PCT, -worst.dlifetime_pct, worst.dlifetime_stderr_pct, 0.30))
     # Table 9: ring (2)
-    for s, ref in paper.TABLE9_RING2.items():
-        r = _at(df, "ring2", s)
-        if r.empty:
-            continue
-        r = r.iloc[0]
+    for s, ref, r in paper_rows(df, paper.TABLE9_RING2, "ring2"):
         if s == 0.0:
             rows.append(_row("T9 ring (2) 0.00: Δt_L / %", ref["dlifetime_pct"], r.dlifetime_pct,
                              r.dlifetime_stderr_pct, "> +1000 %", r.dlifetime_pct > 1000))
