@@ -118,7 +118,7 @@ def test_paper_comparison_bands_that_the_reduced_run_resolves(workdir):
     table = pd.read_csv(workdir / "results/tables/paper_comparison.csv")
     cda = table[table["item"].str.contains("T6 reference") & table["item"].str.contains("C_d A_ref")]
     assert len(cda) == 2 and (cda["within_band"] == "yes").all(), cda.to_string()
-    assert (cda["vleo_stderr"] / cda["vleo"] < 0.01).all()
+    assert (pd.to_numeric(cda["vleo_stderr"]) / pd.to_numeric(cda["vleo"]) < 0.01).all()
     ring0 = table[table["item"] == "T9 ring (2) 0.00: Δt_L / %"]
     assert len(ring0) == 1 and ring0["within_band"].iloc[0] == "yes"
     md = (workdir / "results/tables/paper_comparison.md").read_text()
