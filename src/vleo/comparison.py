@@ -7,7 +7,7 @@ import numpy as np
 import pandas as pd
 
 from . import paper
-from .aggregate import aoa_table, best_design, paper_rows
+from .aggregate import _at, aoa_table, best_design, paper_rows
 from .study import fmt_surface
 
 COLUMNS = ["item", "paper", "vleo", "vleo_stderr", "difference", "band", "within_band"]
@@ -25,11 +25,9 @@ def _rel_row(item, paper_value, ours, err, rel):
     return _row(item, paper_value, ours, err, f"±{100 * rel:g} % rel.", abs(d) <= 100 * rel, f"{d:+.1f} %")
 
 
-def _pp_row(item, paper_value, ours, err, pp, one_sided=False):
+def _pp_row(item, paper_value, ours, err, pp):
     d = ours - paper_value
-    ok = d >= -pp if one_sided else abs(d) <= pp
-    band = f"≥ paper − {pp:g} pp" if one_sided else f"±{pp:g} pp"
-    return _row(item, paper_value, ours, err, band, ok, f"{d:+.1f} pp")
+    return _row(item, paper_value, ours, err, f"±{pp:g} pp", abs(d) <= pp, f"{d:+.1f} pp")
 
 
 def comparison_table(df: pd.DataFrame, aoa_surface: float = 0.95) -> pd.DataFrame:
@@ -55,12 +53,20 @@ def comparison_table(df: pd.DataFrame, aoa_surface: float = 0.95) -> pd.DataFram
                 continue
             rows.append(_row(f"{tname} {fmt_surface(s)}: winning shape", ref["shape"], best["shape"], None,
                              "same shape", best["shape"] == ref["shape"]))
-            rows.append(_pp_row(f"{tname} {fmt_surface(s)}: Δt_L / %", ref["dlifetime_pct"], best.dlifetime_pct,
-                                best.dlifetime_stderr_pct, 3.0, one_sided=True))
-            rows.append(_rel_row(f"{tname} {fmt_surface(s)}: A_ref / m²", ref["a_ref_m2"], best.a_ref_m2, None, 0.10))
-            rows.append(_rel_row(f"{tname} {fmt_surface(s)}: C_d", ref["cd"], best.cd, best.cd_stderr, 0.10))
-            rows.append(_rel_row(f"{tname} {fmt_surface(s)}: β / kg m⁻²", ref["beta_kg_m2"], best.beta_kg_m2,
-                                 best.beta_stderr_kg_m2, 0.10))
+            d = best.dlifetime_pct - ref["dlifetime_pct"]
+            rows.append(_row(f"{tname} {fmt_surface(s)}: Δt_L / %", ref["dlifetime_pct"], best.dlifetime_pct,
+                             best.dlifetime_stderr_pct, "paper − 3 pp … paper + 10 pp (better welcome)",
+                             -3.0 <= d <= 10.0, f"{d:+.1f} pp"))
+            # the paper's A_ref, C_d and beta belong to its own winning shape: compare that body
+            same = _at(df, f"opt-{ref['shape']}-t{tail}-s{fmt_surface(s)}", s)
+            if same.empty:
+                continue
+            same = same.iloc[0]
+            label = f"{tname} {fmt_surface(s)}, shape ({ref['shape']})"
+            rows.append(_rel_row(f"{label}: A_ref / m²", ref["a_ref_m2"], same.a_ref_m2, None, 0.10))
+            rows.append(_rel_row(f"{label}: C_d", ref["cd"], same.cd, same.cd_stderr, 0.10))
+            rows.append(_rel_row(f"{label}: β / kg m⁻²", ref["beta_kg_m2"], same.beta_kg_m2,
+                                 same.beta_stderr_kg_m2, 0.10))
     # Claim: 25 % tail is the best tail for every surface; longer tails are worse
     for s in paper.TABLE8_BEST_TAIL25:
         bests = {t: best_design(df, s, t) for t in (0, 25, 50, 75)}

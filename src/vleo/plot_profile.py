@@ -9,6 +9,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from .io import atomic_path  # noqa: E402
+
 
 def plot_profile(result, png_path) -> None:
     """Write the figure for a ProfileResult (or anything with x, f and metadata) to png_path."""
@@ -36,5 +38,6 @@ def plot_profile(result, png_path) -> None:
     ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.28), ncol=2, frameon=False)
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(png_path, format="png")
+    with atomic_path(png_path) as tmp:
+        fig.savefig(tmp, format="png")
     plt.close(fig)

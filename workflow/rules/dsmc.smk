@@ -1,3 +1,11 @@
+# target-error budget (config dsmc); a constant when fixed budgets are used, so it cannot trigger reruns
+DSMC_BUDGET = (
+    {k: config["dsmc"][k] for k in ("target_cd_rel_stderr", "pilot_particles", "min_particles", "max_particles")}
+    if config["dsmc"]["target_cd_rel_stderr"] > 0
+    else {"target_cd_rel_stderr": 0}
+)
+
+
 def _particles(wildcards):
     """Fixed particle budget of the case's group (config dsmc.particles, when no target error is set)."""
     if config["dsmc"]["target_cd_rel_stderr"] > 0:
@@ -20,10 +28,7 @@ rule dsmc:
         atmosphere=f"{RESULTS}/atmosphere.json",
     params:
         particles=_particles,
-        target_cd_rel_stderr=config["dsmc"]["target_cd_rel_stderr"],
-        pilot_particles=config["dsmc"]["pilot_particles"],
-        min_particles=config["dsmc"]["min_particles"],
-        max_particles=config["dsmc"]["max_particles"],
+        budget=DSMC_BUDGET,
         seed=config["dsmc"]["seed"],
         batches=config["dsmc"]["batches"],
         wall_temperature_K=config["body"]["wall_temperature_K"],

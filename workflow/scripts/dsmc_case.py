@@ -14,9 +14,10 @@ mesh = load_mesh(snakemake.input.mesh)
 atm = Atmosphere.from_table(read_json(snakemake.input.atmosphere))
 common = dict(seed=int(p.seed), aoa_deg=float(w.aoa), threads=snakemake.threads, batches=int(p.batches),
               a_ref_m2=float(mesh_meta["a_ref_m2"]))  # A_ref of the aligned body, also at angle of attack
-if p.target_cd_rel_stderr > 0:
-    res, budget = run_dsmc_to_precision(mesh, atm, surface, p.target_cd_rel_stderr, int(p.pilot_particles),
-                                        int(p.min_particles), int(p.max_particles), **common)
+b = p.budget
+if b["target_cd_rel_stderr"] > 0:
+    res, budget = run_dsmc_to_precision(mesh, atm, surface, b["target_cd_rel_stderr"], int(b["pilot_particles"]),
+                                        int(b["min_particles"]), int(b["max_particles"]), **common)
 else:
     res, budget = run_dsmc(mesh, atm, surface, int(p.particles), **common), {"fixed_particles": int(p.particles)}
 out = res.to_dict()
