@@ -1,6 +1,5 @@
 """Aggregation and the paper comparison on synthetic cases with known answers."""
 import numpy as np
-import pandas as pd
 import pytest
 
 from vleo import aggregate as agg
