@@ -49,31 +49,25 @@ def _place(axis, a, b, c):
     return b, c, a
 
 
+@njit(cache=True, inline="always")
+def _clip_to_slab(p, d, lo, hi, ta, tb):
+    """Narrow the parameter interval [ta, tb] of p + t d to the slab lo < p < hi (empty: ta >= tb)."""
+    if abs(d) < 1e-300:
+        if p <= lo or p >= hi:
+            return 1.0, 0.0
+        return ta, tb
+    t0, t1 = (lo - p) / d, (hi - p) / d
+    return max(ta, min(t0, t1)), min(tb, max(t0, t1))
+
+
 @njit(cache=True)
 def field_segment(px, py, pz, dx, dy, dz, t_end, dwell_per_m, vx, vy, vz, fld, glo, gcell, zlo, zhi):
     """Track-length estimator: add weight * time in cell (and * velocity) for every x-y cell that the
     segment o + t d, 0 <= t <= t_end, crosses inside the slab zlo < z < zhi."""
     nx, ny = fld.shape[0], fld.shape[1]
-    ta, tb = 0.0, t_end
-    if abs(dz) < 1e-300:
-        if pz <= zlo or pz >= zhi:
-            return
-    else:
-        t0, t1 = (zlo - pz) / dz, (zhi - pz) / dz
-        ta, tb = max(ta, min(t0, t1)), min(tb, max(t0, t1))
-    gx1, gy1 = glo[0] + nx * gcell[0], glo[1] + ny * gcell[1]
-    if abs(dx) < 1e-300:
-        if px <= glo[0] or px >= gx1:
-            return
-    else:
-        t0, t1 = (glo[0] - px) / dx, (gx1 - px) / dx
-        ta, tb = max(ta, min(t0, t1)), min(tb, max(t0, t1))
-    if abs(dy) < 1e-300:
-        if py <= glo[1] or py >= gy1:
-            return
-    else:
-        t0, t1 = (glo[1] - py) / dy, (gy1 - py) / dy
-        ta, tb = max(ta, min(t0, t1)), min(tb, max(t0, t1))
+    ta, tb = _clip_to_slab(pz, dz, zlo, zhi, 0.0, t_end)
+    ta, tb = _clip_to_slab(px, dx, glo[0], glo[0] + nx * gcell[0], ta, tb)
+    ta, tb = _clip_to_slab(py, dy, glo[1], glo[1] + ny * gcell[1], ta, tb)
     if ta >= tb:
         return
     x0 = px + ta * dx
