@@ -60,6 +60,16 @@ def _clip_to_slab(p, d, lo, hi, ta, tb):
     return max(ta, min(t0, t1)), min(tb, max(t0, t1))
 
 
+@njit(cache=True, inline="always")
+def _first_crossing(p, d, lo, cell, i):
+    """Parameter t of the first cell boundary that p + t d crosses from cell i, and the step between
+    boundaries (grid traversal, Amanatides & Woo); infinite for a ray parallel to the boundaries."""
+    if abs(d) > 1e-300:
+        boundary = lo + (i + (1 if d > 0 else 0)) * cell
+        return (boundary - p) / d, cell / abs(d)
+    return np.inf, np.inf
+
+
 @njit(cache=True)
 def field_segment(px, py, pz, dx, dy, dz, t_end, dwell_per_m, vx, vy, vz, fld, glo, gcell, zlo, zhi):
     """Track-length estimator: add weight * time in cell (and * velocity) for every x-y cell that the
@@ -76,18 +86,8 @@ def field_segment(px, py, pz, dx, dy, dz, t_end, dwell_per_m, vx, vy, vz, fld, g
     iy = min(max(int((y0 - glo[1]) / gcell[1]), 0), ny - 1)
     sx = 1 if dx > 0 else -1
     sy = 1 if dy > 0 else -1
-    if abs(dx) > 1e-300:
-        nxt = glo[0] + (ix + (1 if dx > 0 else 0)) * gcell[0]
-        tx = (nxt - px) / dx
-        dtx = gcell[0] / abs(dx)
-    else:
-        tx, dtx = np.inf, np.inf
-    if abs(dy) > 1e-300:
-        nyt = glo[1] + (iy + (1 if dy > 0 else 0)) * gcell[1]
-        ty = (nyt - py) / dy
-        dty = gcell[1] / abs(dy)
-    else:
-        ty, dty = np.inf, np.inf
+    tx, dtx = _first_crossing(px, dx, glo[0], gcell[0], ix)
+    ty, dty = _first_crossing(py, dy, glo[1], gcell[1], iy)
     t = ta
     while t < tb:
         tn = min(tx, ty, tb)
