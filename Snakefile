@@ -26,7 +26,6 @@ preflight(config, workflow)  # cross-checks, stale locks
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/atmosphere.smk"
-include: "workflow/rules/optimise.smk"
 include: "workflow/rules/mesh.smk"
 include: "workflow/rules/dsmc.smk"
 include: "workflow/rules/lifetime.smk"

@@ -30,7 +30,5 @@ set-resources:
   dsmc_field:
     mem_mb: 4000
     runtime: 60
-  optimise_profile:
-    runtime: 10
   mesh_optimised:
     mem_mb: 4000

@@ -1,30 +1,26 @@
 # Exact panel model of the DSMC's wall (vleo.aero): attitude databases of every aligned body and surface, and
 # the panel model beside the DSMC for every case of the study.
-rule aero_database:
-    """Forces, moments and coefficients over config aero.aoa_deg x aero.sideslip_deg (`vleo aero`'s files)."""
+rule aero_databases:
+    """Forces, moments and coefficients over config aero.aoa_deg x aero.sideslip_deg (`vleo aero`'s files) of
+    every aligned body and surface, in one process (a single database asked for rebuilds them all)."""
     input:
-        mesh=f"{RESULTS}/meshes/{{body}}.stl",
-        meta=f"{RESULTS}/meshes/{{body}}.json",
+        meshes=[f"{RESULTS}/meshes/{b}.stl" for b, _, _ in AERO_DBS],
+        metas=[f"{RESULTS}/meshes/{b}.json" for b, _, _ in AERO_DBS],
         atmosphere=f"{RESULTS}/atmosphere.json",
     output:
-        csv=f"{RESULTS}/aero/{{body}}_at{{alpha}}_g{{g}}.csv",
-        json=f"{RESULTS}/aero/{{body}}_at{{alpha}}_g{{g}}.json",
-        png=report(
-            f"{RESULTS}/aero/{{body}}_at{{alpha}}_g{{g}}.png",
-            caption="../report/aero_database.rst",
-            category="Panel model",
-            subcategory="attitude databases",
-            labels={"body": "{body}", "alpha_T": "{alpha}", "g": "{g}"},
-        ),
+        csv=[f"{stem}.csv" for stem in aero_db_stems()],
+        json=[f"{stem}.json" for stem in aero_db_stems()],
+        png=aero_db_pngs(),
     log:
-        f"{RESULTS}/logs/aero/{{body}}_at{{alpha}}_g{{g}}.log",
+        f"{RESULTS}/logs/aero/databases.log",
     benchmark:
-        f"{RESULTS}/benchmarks/aero/{{body}}_at{{alpha}}_g{{g}}.tsv"
+        f"{RESULTS}/benchmarks/aero/databases.tsv"
     threads: 1
     resources:
         mem_mb=2000,
-        runtime=10,
+        runtime=30,
     params:
+        databases=AERO_DBS,
         aoa=config["aero"]["aoa_deg"],
         sideslip=config["aero"]["sideslip_deg"],
         wall_temperature_K=config["body"]["wall_temperature_K"],

@@ -4,7 +4,7 @@ from vleo.study.grid import USER_BODY_RE, PAPER_OBJECTIVE, fmt_aoa, fmt_surface,
 RESULTS = "results"
 CASES = study_cases(config["grid"], config["better_designs"], config["custom_bodies"])
 
-# The design objective is a wildcard of optimise_profile and mesh_optimised (and, through the body id, of
+# The design objective is a wildcard of mesh_optimised (optimisation and mesh; and, through the body id, of
 # dsmc and lifetime). Its value is the suffix of file names and body ids: '' for the paper's objective
 # (results/profiles/a-t25-s0.95.csv, body opt-a-t25-s0.95), '-body' for objective body
 # (results/profiles/a-t25-s0.95-body.csv, body opt-a-t25-s0.95-body).

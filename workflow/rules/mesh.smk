@@ -2,12 +2,27 @@ MESH_PARAMS = dict(n_around=config["mesh"]["n_around"], n_along=config["mesh"]["
 
 
 rule mesh_optimised:
-    """3D body (a) revolved, (b) square extrusion, (c) extrusion ∩ cylinder from an optimised profile."""
+    """2D profile optimisation (paper Section 4, Appendix C) for one shape, tail, surface and objective, and its 3D
+    body: (a) revolved, (b) square extrusion, (c) extrusion ∩ cylinder. One job, not two: the optimisation takes
+    ~0.1 s and a process of its own ~1.7 s of start-up and imports (docs/speed.md)."""
     input:
-        profile=rules.optimise_profile.output.csv,
-        meta=rules.optimise_profile.output.json,
+        atmosphere=f"{RESULTS}/atmosphere.json",
     output:
         **_mesh_outputs("opt-{shape}-t{tail}-s{design}{objective}"),
+        profile_csv=f"{RESULTS}/profiles/{{shape}}-t{{tail}}-s{{design}}{{objective}}.csv",
+        profile_json=f"{RESULTS}/profiles/{{shape}}-t{{tail}}-s{{design}}{{objective}}.json",
+        profile_png=report(
+            f"{RESULTS}/profiles/{{shape}}-t{{tail}}-s{{design}}{{objective}}.png",
+            caption="../report/profile.rst",
+            category="Profiles",
+            subcategory="alpha_T = g = {design}",
+            labels=lambda w: {
+                "shape": w.shape,
+                "tail %": w.tail,
+                "alpha_T = g": w.design,
+                "objective": objective_name(w),
+            },
+        ),
     log:
         f"{RESULTS}/logs/mesh/opt-{{shape}}-t{{tail}}-s{{design}}{{objective}}.log",
     benchmark:
@@ -19,6 +34,12 @@ rule mesh_optimised:
     params:
         mesh=MESH_PARAMS,
         objective=objective_name,
+        n_sections=config["optimise"]["n_sections"],
+        gas_model=config["optimise"]["gas_model"],
+        length_m=config["body"]["length_m"],
+        volume_m3=config["body"]["volume_m3"],
+        wall_temperature_K=config["body"]["wall_temperature_K"],
+        tail_angle_deg=config["body"]["tail_angle_deg"],
     script:
         "../scripts/mesh_optimised.py"
 
