@@ -41,6 +41,24 @@ def field_targets():
     return out
 
 
+# (tail, surface) of every 3D-shapes figure, drawn by one job (rule figure_shapes, docs/speed.md)
+SHAPE_FIGURES = [(t, fmt_surface(s)) for s in config["grid"]["surfaces"] for t in config["grid"]["tails"]]
+
+
+def shape_figure_pngs():
+    """The shapes figures as report items, labelled per file (the batch job has no wildcards to label them by)."""
+    flag = report  # (a line may not start with `report`: Snakemake would read its directive)
+    return [
+        flag(
+            f"{RESULTS}/figures/shapes_t{t}_s{d}.png",
+            caption="../report/figure_shapes.rst",
+            category="Figures",
+            labels={"figure": "3D shapes", "tail %": t, "alpha_T = g": d},
+        )
+        for t, d in SHAPE_FIGURES
+    ]
+
+
 def figure_targets():
     g = config["grid"]
     out = [f"{RESULTS}/figures/profiles_s{fmt_surface(s)}.png" for s in g["surfaces"]]

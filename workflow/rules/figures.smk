@@ -23,22 +23,19 @@ rule figure_profiles:
 
 
 rule figure_shapes:
-    """The three 3D shapes of one surface and tail side by side (paper Figs. 9, 10)."""
+    """The three 3D shapes of each surface and tail side by side (paper Figs. 9, 10), all in one job (one process
+    each cost more than drawing; nothing reads the figures, so drawing them together reruns nothing else)."""
     input:
-        meshes=lambda w: [f"{RESULTS}/meshes/opt-{s}-t{w.tail}-s{w.design}.stl" for s in config["grid"]["shapes"]],
+        meshes=[f"{RESULTS}/meshes/opt-{s}-t{t}-s{d}.stl" for t, d in SHAPE_FIGURES for s in config["grid"]["shapes"]],
     output:
-        png=report(
-            f"{RESULTS}/figures/shapes_t{{tail}}_s{{design}}.png",
-            caption="../report/figure_shapes.rst",
-            category="Figures",
-            labels={"figure": "3D shapes", "tail %": "{tail}", "alpha_T = g": "{design}"},
-        ),
+        png=shape_figure_pngs(),
     log:
-        f"{RESULTS}/logs/figures/shapes_t{{tail}}_s{{design}}.log",
+        f"{RESULTS}/logs/figures/shapes.log",
     benchmark:
-        f"{RESULTS}/benchmarks/figures/shapes_t{{tail}}_s{{design}}.tsv"
+        f"{RESULTS}/benchmarks/figures/shapes.tsv"
     threads: 1
     params:
+        figures=SHAPE_FIGURES,
         shapes=config["grid"]["shapes"],
     script:
         "../scripts/figure_shapes.py"

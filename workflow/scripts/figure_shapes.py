@@ -1,4 +1,4 @@
-"""Adapter: the three 3D shapes of one surface and tail -> side-by-side figure."""
+"""Adapter: for every surface and tail, the three 3D shapes -> side-by-side figure (all figures in one process)."""
 
 import trimesh
 
@@ -7,10 +7,8 @@ from vleo.study.adapter import setup
 
 log = setup(snakemake)
 labels = {"a": "(a) rotated", "b": "(b) extruded", "c": "(c) overlap"}
-meshes = {
-    labels[shape]: trimesh.load(path)
-    for shape, path in zip(snakemake.params.shapes, snakemake.input.meshes, strict=True)
-}
-w = snakemake.wildcards
-render_shapes(meshes, snakemake.output.png, f"tail {w.tail} %, alpha_T = g = {w.design}")
-log.info("%s: %s", snakemake.output.png, ", ".join(meshes))
+shapes, paths = snakemake.params.shapes, iter(snakemake.input.meshes)
+for (tail, design), png in zip(snakemake.params.figures, snakemake.output.png, strict=True):
+    meshes = {labels[shape]: trimesh.load(next(paths)) for shape in shapes}
+    render_shapes(meshes, png, f"tail {tail} %, alpha_T = g = {design}")
+    log.info("%s: %s", png, ", ".join(meshes))
