@@ -14,6 +14,7 @@ from dataclasses import field as dc_field
 import numba
 import numpy as np
 
+from vleo.dsmc import variance as vr_mod
 from vleo.dsmc.bvh import Bvh, build_bvh
 from vleo.dsmc.field import FieldSpec, FlowField
 from vleo.dsmc.injection import InjectionBox, allocate, face_fluxes
@@ -67,6 +68,7 @@ class RunSettings:
     wall_model: str = "maxwell"
     alpha_n: float | None = None  # None for the Maxwell wall
     sigma_t: float | None = None
+    variance_reduction: dict = dc_field(default_factory=lambda: {"techniques": []})
 
 
 @dataclass
@@ -94,6 +96,7 @@ _JSON_KEYS = ("drag_N", "drag_stderr_N", "lift_N", "lift_stderr_N", "force_N", "
               "max_rel_speed_change", "injection", "wall_s", "trace_s", "n_triangles", "convex_shortcut")
 _JSON_KEYS_SIDESLIP = ("sideslip_deg", "side_N", "side_stderr_N", "cs")
 _JSON_KEYS_WALL = ("wall_model", "alpha_n", "sigma_t")  # alpha_t, g: null for CLL; alpha_n, sigma_t: null for Maxwell
+_JSON_KEYS_VR = ("variance_reduction",)  # {"techniques": [...], pilot and strata facts}: docs/dsmc.md
 
 
 @dataclass
@@ -152,6 +155,7 @@ class DsmcResult:
         }
         out |= {k: plain(getattr(self, k)) for k in _JSON_KEYS_SIDESLIP}
         out |= {k: getattr(self, k) for k in _JSON_KEYS_WALL}
+        out |= {k: getattr(self, k) for k in _JSON_KEYS_VR}
         return out
 
 
@@ -212,7 +216,9 @@ def _plan_injection(tm, atm, surface, drift, field, inject_faces, n_per_batch, b
     grp_count = alloc[ks, fs]
     grp_offset = np.concatenate([[0], np.cumsum(grp_count)]).astype(np.int64)
     grp_weight = flux[ks, fs] / grp_count
-    inj = Injection(ks.astype(np.int64), fs.astype(np.int64), grp_offset, grp_weight, box.lo, box.hi, drift)
+    g = len(ks)  # every group starts on its whole face
+    inj = Injection(ks.astype(np.int64), fs.astype(np.int64), grp_offset, grp_weight, box.lo, box.hi, drift,
+                    np.tile(box.lo, (g, 1)), np.tile(box.hi, (g, 1)))
     if isinstance(surface, CllSurface):
         wall = Wall(WALL_CLL, 0.0, 0.0, float(surface.alpha_n), float(surface.sigma_t), c_wall)
     else:
@@ -238,12 +244,12 @@ def _field_grid(tm, box, field, n_slots):
     return FieldTally(True, glo, gcell, zc - dz, zc + dz, np.zeros((n_slots, nx, ny, N_FIELD)))
 
 
-def _allocate_tallies(tm, box, u, moment_point, field, profile_bins, batches, n_species, n_slots):
+def _allocate_tallies(tm, box, u, moment_point, field, profile_bins, batches, n_species, n_slots, n_groups):
     """Zeroed Tallies, FieldTally and ProfileTally records, and the profile's slice edges (m from the nose)."""
     n_tri = len(tm.faces)
     tallies = Tallies(np.zeros((batches, n_species, 3)), np.zeros((batches, 3)), np.zeros(batches),
                       np.zeros((batches, N_STATS), np.int64), np.zeros(batches), np.zeros((n_slots, n_tri, N_TRI)),
-                      moment_point)
+                      moment_point, np.zeros((n_slots, n_groups, 2)))
     proj = tm.vertices @ u
     prof_s0 = float(proj.min())
     prof_edges = np.linspace(0.0, float(proj.max()) - prof_s0, int(profile_bins) + 1)
@@ -272,6 +278,34 @@ def _trace(work, inj, gas, wall, bvh, tallies, field, profile, threads, progress
         numba.set_num_threads(old_threads)
         numba.set_parallel_chunksize(old_chunk)
     return time.perf_counter() - t_trace, used_threads
+
+
+def _stratify(tm, box, flux, inj, gas, wall, bvh, work, u, moment_point, n_particles, threads):
+    """The Injection of the stratified allocation (vleo.dsmc.variance): a pilot run with its own seed and
+    proportional counts over the species x face x cell strata measures each stratum's spread of the drag
+    contribution; the run's counts follow (Neyman, mixed with proportional). Returns (Injection, facts)."""
+    n_live = len(inj.grp_species)
+    n_pilot = vr_mod.pilot_particles(n_particles)
+    pb = vr_mod.PILOT_BATCHES
+    if n_pilot // pb < n_live:
+        return inj, {"strata": f"not used: a pilot of {n_pilot} particles is too small for {n_live} groups"}
+    t0 = time.perf_counter()
+    strata = vr_mod.face_cells(flux, box, vr_mod.plan_cells(work.n_per_batch, n_live, n_pilot))
+    p_inj = Injection(*vr_mod.groups(strata, strata.flux, n_pilot // pb)[:4], box.lo, box.hi, inj.drift,
+                      strata.lo, strata.hi)
+    n_slots = _n_slots(pb, len(tm.faces))
+    p_work = work._replace(seed=np.uint64(int(work.seed) ^ vr_mod.PILOT_SEED_XOR), n_per_batch=n_pilot // pb,
+                           n_batches=pb, n_slots=n_slots)
+    p_tallies, p_field, p_profile, _ = _allocate_tallies(tm, box, u, moment_point, None, 1, pb, len(gas.masses),
+                                                         n_slots, len(strata))
+    _trace(p_work, p_inj, gas, wall, bvh, p_tallies, p_field, p_profile, threads, False)
+    d = p_tallies.grp.sum(axis=0)
+    score = vr_mod.neyman_scores(strata, d[:, 0], d[:, 1], np.diff(p_inj.grp_offset) * pb, p_inj.grp_weight)
+    ks, fs, off, wgt, lo, hi = vr_mod.groups(strata, score, work.n_per_batch)
+    facts = {"strata": len(strata), "cells_per_face_edge": strata.cells, "pilot_particles": n_pilot,
+             "pilot_seed_xor": vr_mod.PILOT_SEED_XOR, "pilot_s": time.perf_counter() - t0,
+             "proportional_share": vr_mod.MIX_PROPORTIONAL}
+    return Injection(ks, fs, off, wgt, box.lo, box.hi, inj.drift, lo, hi), facts
 
 
 def _mean_err(a, batches):
@@ -364,7 +398,7 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface | CllSurface | None, n_part
              max_reflections: int = DEFAULT_MAX_REFLECTIONS, inject_faces: str = "all",
              bvh: Bvh | None = None, profile_bins: int = 50, convex_shortcut: bool = True,
              sideslip_deg: float = 0.0, wall_model: str | None = None, alpha_n: float | None = None,
-             sigma_t: float | None = None) -> DsmcResult:
+             sigma_t: float | None = None, variance_reduction=None) -> DsmcResult:
     """Collisionless DSMC of `mesh` (trimesh.Trimesh, (vertices, faces) or a path) in the free stream `atm`
     with the wall `surface`: a `Surface(alpha_t, g)` (PICLas Maxwell wall) or a `CllSurface(alpha_n,
     sigma_t)` (Cercignani-Lampis-Lord, docs/cll.md). Equivalently wall_model="cll" with alpha_n, sigma_t
@@ -376,11 +410,18 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface | CllSurface | None, n_part
     inject_faces: "all" (correct) or "upstream" (only the face facing the flow; biased, for comparison).
     convex_shortcut: on a convex mesh a reflected particle cannot hit the body again, so its exit ray is
         not cast (same results, fewer rays); False casts it anyway (for tests and benchmarks).
+    variance_reduction: None / () (default: the plain estimator) or techniques of vleo.dsmc.variance,
+        "wall" (Rao-Blackwellised wall tally, Maxwell wall) and "strata" (pilot + Neyman allocation over
+        species x face x face cells); a list or a comma-separated string. Unbiased; different numbers.
     """
     t_start = time.perf_counter()
     surface = _resolve_surface(surface, wall_model, alpha_n, sigma_t)
     tm = _validate(mesh, atm, surface, n_particles, seed, aoa_deg, sideslip_deg, threads, batches,
                    max_reflections, profile_bins, inject_faces)
+    techniques = vr_mod.parse_techniques(variance_reduction)
+    if "wall" in techniques and isinstance(surface, CllSurface):
+        raise VleoInputError("variance_reduction 'wall' needs the Maxwell wall (its conditional mean is not "
+                             "implemented for CLL)")
     batches = int(batches)
     n_per_batch = int(n_particles) // batches
     frame = (flow_direction(aoa_deg, sideslip_deg), lift_direction(aoa_deg, sideslip_deg),
@@ -401,9 +442,16 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface | CllSurface | None, n_part
     convex = bool(convex_shortcut) and is_convex(tm)
     n_slots = _n_slots(batches, len(tm.faces))
     nudge = 1e-9 * float(np.max(box.hi - box.lo))  # restart off the wall, relative to the box size
-    work = Work(np.uint64(seed), n_per_batch, batches, n_slots, convex, nudge, int(max_reflections))
+    work = Work(np.uint64(seed), n_per_batch, batches, n_slots, convex, nudge, int(max_reflections),
+                "wall" in techniques)
+    vr_facts = {"techniques": list(techniques)}
+    if "strata" in techniques:
+        inj, facts = _stratify(tm, box, flux, inj, gas, wall, bvh, work, u, moment_point, n_per_batch * batches,
+                               threads)
+        vr_facts |= facts
     tallies, field_rec, profile_rec, prof_edges = _allocate_tallies(tm, box, u, moment_point, field, profile_bins,
-                                                                    batches, len(atm.species), n_slots)
+                                                                    batches, len(atm.species), n_slots,
+                                                                    len(inj.grp_species))
 
     trace_s, used_threads = _trace(work, inj, gas, wall, bvh, tallies, field_rec, profile_rec, threads, progress)
 
@@ -417,6 +465,6 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface | CllSurface | None, n_part
         injection={"faces": inject_faces, "box_lo_m": box.lo.tolist(), "box_hi_m": box.hi.tolist(),
                    "molecules_per_s": float(flux.sum()), "groups": len(inj.grp_species)},
         wall_model=surface.model, alpha_n=None if cll is None else float(cll.alpha_n),
-        sigma_t=None if cll is None else float(cll.sigma_t))
+        sigma_t=None if cll is None else float(cll.sigma_t), variance_reduction=vr_facts)
     return _reduce(tm, atm, bvh, frame, a_ref_m2, tallies, field_rec, profile_rec, prof_edges, settings, t_start,
                    trace_s)

@@ -104,12 +104,19 @@ def inject_particle(inj, face, c, state):
     drifting distribution, tangential components Gaussian around the drift. Returns
     (px, py, pz, vx, vy, vz, state); the draws (normal speed, Gaussian pair, two face coordinates) are
     taken in this fixed order, so a particle's stream alone fixes where and how it enters."""
+    return inject_in_cell(inj.box_lo, inj.box_hi, inj.drift, face, c, state)
+
+
+@njit(cache=True, inline="always")
+def inject_in_cell(lo, hi, drift, face, c, state):
+    """`inject_particle` on the face `face` of the box [lo, hi]: the whole injection box, or (stratified
+    injection) the box of one cell of a face, whose extent along the face's normal axis is the injection
+    box's, so the particle starts on the injection box's face, uniform over the cell."""
     axis = face // 2
     min_face = face % 2 == 0  # inward normal +axis
     sgn = 1.0 if min_face else -1.0
     a1 = (axis + 1) % 3
     a2 = (axis + 2) % 3
-    lo, hi, drift = inj.box_lo, inj.box_hi, inj.drift
     sig = c * np.sqrt(0.5)
     x, state = sample_flux_normal(sgn * drift[axis] / c, state)
     z1, z2, state = _normal(state)

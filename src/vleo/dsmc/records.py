@@ -8,14 +8,22 @@ and `ProfileTally.drag`."""
 
 from collections import namedtuple
 
+import numpy as np
+
+_NO_CELLS = np.zeros((0, 3))  # default of Injection.grp_lo/grp_hi for callers without strata (bench.py)
+
 # what to trace: seed, particles per batch, batches, work slots; the convex shortcut (no exit ray after a
-# reflection), the restart nudge off the wall (m) and the cap on wall hits per particle
-Work = namedtuple("Work", ["seed", "n_per_batch", "n_batches", "n_slots", "convex", "nudge", "max_reflections"])
+# reflection), the restart nudge off the wall (m) and the cap on wall hits per particle; rb_wall: tally each hit
+# with the wall's expected re-emission velocity (Rao-Blackwellised, docs/dsmc.md *Variance reduction*)
+Work = namedtuple("Work", ["seed", "n_per_batch", "n_batches", "n_slots", "convex", "nudge", "max_reflections",
+                           "rb_wall"], defaults=(False,))
 
 # the free-stream source: (species, face) groups with their particle ranges [offset[i], offset[i+1]) in a
-# batch and weights (molecules/s per test particle); the injection box and the drift velocity (m/s)
+# batch and weights (molecules/s per test particle); the injection box and the drift velocity (m/s); per group
+# the box whose face the group's particles start on (G, 3): the whole box, or a cell of a stratified face
 Injection = namedtuple("Injection", ["grp_species", "grp_face", "grp_offset", "grp_weight",
-                                     "box_lo", "box_hi", "drift"])
+                                     "box_lo", "box_hi", "drift", "grp_lo", "grp_hi"],
+                       defaults=(_NO_CELLS, _NO_CELLS))
 
 # per species: molecular mass (kg) and most probable thermal speed sqrt(2kT/m) of the free stream (m/s)
 Gas = namedtuple("Gas", ["masses", "thermal_speeds"])
@@ -31,8 +39,10 @@ WALL_MAXWELL, WALL_CLL = 0, 1
 BvhArrays = namedtuple("BvhArrays", ["nodes", "first", "count", "tris", "normal", "stack_size"])
 
 # per batch (rows): force per species (B, S, 3), moment (B, 3), heat (B), integer statistics (B, N_STATS),
-# largest relative speed change (B); per work slot: triangle tallies (slots, T, N_TRI); the moment point
-Tallies = namedtuple("Tallies", ["force", "moment", "heat", "stats", "speed_dev", "tri", "ref_point"])
+# largest relative speed change (B); per work slot: triangle tallies (slots, T, N_TRI); the moment point; per
+# work slot and group the sum and the sum of squares of the particles' drag contributions (slots, G, 2): the
+# variances per group that a pilot run hands to the stratified allocation
+Tallies = namedtuple("Tallies", ["force", "moment", "heat", "stats", "speed_dev", "tri", "ref_point", "grp"])
 
 # flow-field grid in the slab zlo < z < zhi: lower corner (x, y), cell size (x, y), per-slot cells
 # (slots, nx, ny, N_FIELD); `on` = False skips the track-length estimator

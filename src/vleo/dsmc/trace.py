@@ -14,10 +14,10 @@ from numba import njit, prange
 
 from vleo.dsmc.bvh import closest_hit
 from vleo.dsmc.cll import reflect_cll
-from vleo.dsmc.injection import inject_particle
+from vleo.dsmc.injection import inject_in_cell
 from vleo.dsmc.records import WALL_CLL
 from vleo.dsmc.rng import stream_key
-from vleo.dsmc.wall import reflect
+from vleo.dsmc.wall import expected_reflection, reflect
 
 # columns of the per-batch integer statistics
 ST_HIT_PARTICLES, ST_MULTI, ST_HITS, ST_CAP, ST_LEAK, ST_EXITED, ST_MAX_HITS, ST_RAYS = range(8)
@@ -165,12 +165,14 @@ def trace_chunk(p0, p1, work, inj, gas, wall, bvh, tallies, field, profile):
     # while reads through records are fine
     b_force, b_moment, b_heat, b_stats, b_speed_dev = (tallies.force, tallies.moment, tallies.heat,
                                                        tallies.stats, tallies.speed_dev)
-    s_tri, s_field, b_prof = tallies.tri, field.grid, profile.drag
+    s_tri, s_field, b_prof, s_grp = tallies.tri, field.grid, profile.drag, tallies.grp
+    u0, u1, u2 = profile.flow_dir[0], profile.flow_dir[1], profile.flow_dir[2]
     for s in prange(n_slots):
         stack = np.empty(bvh.stack_size, np.int64)
         stack_t = np.empty(bvh.stack_size)
         tri_t = s_tri[s]
         fld = s_field[s]
+        grp_t = s_grp[s]
         for b in range(s, n_batches, n_slots):
             mx = my = mz = 0.0
             heat = 0.0
@@ -188,12 +190,15 @@ def trace_chunk(p0, p1, work, inj, gas, wall, bvh, tallies, field, profile):
                 cw = wall.thermal_speeds[k]
                 m = gas.masses[k]
                 wgt = inj.grp_weight[grp]
+                glo, ghi = inj.grp_lo[grp], inj.grp_hi[grp]  # the face (or face cell) the group starts on
                 fx = fy = fz = 0.0
+                d_sum = d_sq = 0.0  # the group's per-particle drag contributions: sum and sum of squares
                 for i in range(lo_i, hi_i):
                     state = stream_key(work.seed, b * n_per_batch + i)
-                    px, py, pz, vx, vy, vz, state = inject_particle(inj, face, c, state)
+                    px, py, pz, vx, vy, vz, state = inject_in_cell(glo, ghi, inj.drift, face, c, state)
                     skip = -1
                     hits = 0
+                    pd = 0.0
                     while True:
                         v2s = vx * vx + vy * vy + vz * vz
                         speed = np.sqrt(v2s)
@@ -225,7 +230,13 @@ def trace_chunk(p0, p1, work, inj, gas, wall, bvh, tallies, field, profile):
                             rx, ry, rz, state = reflect(vx, vy, vz, nx, ny, nz, wall.g, wall.alpha_t, cw, state)
                         r2s = rx * rx + ry * ry + rz * rz
                         dev = max(dev, abs(np.sqrt(r2s / v2s) - 1.0))
-                        jx, jy, jz, e = wall_impulse(wgt, m, vx, vy, vz, v2s, rx, ry, rz, r2s)
+                        if work.rb_wall:  # tally the expected re-emission; the particle flies on with r
+                            ex, ey, ez, e2 = expected_reflection(vx, vy, vz, v2s, nx, ny, nz, wall.g, wall.alpha_t,
+                                                                 cw)
+                            jx, jy, jz, e = wall_impulse(wgt, m, vx, vy, vz, v2s, ex, ey, ez, e2)
+                        else:
+                            jx, jy, jz, e = wall_impulse(wgt, m, vx, vy, vz, v2s, rx, ry, rz, r2s)
+                        pd += jx * u0 + jy * u1 + jz * u2
                         fx += jx
                         fy += jy
                         fz += jz
@@ -249,6 +260,10 @@ def trace_chunk(p0, p1, work, inj, gas, wall, bvh, tallies, field, profile):
                         if hits > 1:
                             n_multi += 1
                         max_hits = max(max_hits, hits)
+                        d_sum += pd
+                        d_sq += pd * pd
+                grp_t[grp, 0] += d_sum
+                grp_t[grp, 1] += d_sq
                 b_force[b, k, 0] += fx
                 b_force[b, k, 1] += fy
                 b_force[b, k, 2] += fz

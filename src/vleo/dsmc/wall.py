@@ -5,6 +5,8 @@ flux-weighted half-Maxwellian, c_w = sqrt(2 k T_w / m)), kept in direction and r
 E_new = E_old + alpha_T (E_w - E_old)   # paper Eq. (alpha_T), solved for E_r
 """
 
+import math
+
 import numpy as np
 from numba import njit
 
@@ -44,3 +46,52 @@ def reflect(vx, vy, vz, nx, ny, nz, g, alpha_t, c_wall, state):
     e_new = v2 + alpha_t * (w2 - v2)  # energies per m/2
     scale = np.sqrt(e_new / w2)
     return wx * scale, wy * scale, wz * scale, state
+
+
+_SQRT_PI = np.sqrt(np.pi)
+
+
+@njit(cache=True, inline="always")
+def _erfcx(r):
+    """exp(r^2) erfc(r), r >= 0: libm's erfc times exp below r = 25 (relative error ~1e-13), the
+    asymptotic series (terms to r^-15, truncation < 1e-16) above, where exp(r^2) would overflow."""
+    if r <= 25.0:
+        return np.exp(r * r) * math.erfc(r)
+    t = 1.0 / (2.0 * r * r)
+    s, term = 1.0, 1.0
+    for k in range(1, 8):
+        term *= -(2.0 * k - 1.0) * t
+        s += term
+    return s / (r * _SQRT_PI)
+
+
+@njit(cache=True, inline="always")
+def mean_diffuse_speed(v2, alpha_t, c_wall):
+    """E|v_out| of a diffuse hit: E_G sqrt((1 - alpha_T) v^2 + alpha_T c_w^2 G), G ~ Gamma(2, 1) (the wall
+    sample's |w|^2 / c_w^2), in closed form sqrt(b) H(lam), b = alpha_T c_w^2, lam = (1 - alpha_T) v^2 / b,
+    H(lam) = 3/2 sqrt(lam) + (3/2 - lam) sqrt(pi)/2 erfcx(sqrt(lam))  # one home: vleo.aero.flux.gamma2_sqrt_mean"""
+    if alpha_t == 0.0:
+        return np.sqrt(v2)
+    b = alpha_t * c_wall * c_wall
+    lam = (1.0 - alpha_t) * v2 / b
+    r = np.sqrt(lam)
+    return np.sqrt(b) * (1.5 * r + (1.5 - lam) * 0.5 * _SQRT_PI * _erfcx(r))
+
+
+@njit(cache=True, inline="always")
+def expected_reflection(vx, vy, vz, v2, nx, ny, nz, g, alpha_t, c_wall):
+    """E[v_out | v_in, n] and E[|v_out|^2 | v_in, n] of `reflect` (the conditional mean the Rao-Blackwellised
+    tally uses in place of the sampled v_out; docs/dsmc.md, *Variance reduction*).
+
+    Specular (probability 1 - g): v - 2 (v.n) n, |v|^2. Diffuse (g): the kept direction w/|w| has a tangential
+    part of zero mean and a normal cosine w_n/|w| = sqrt(U), U uniform and independent of |w| (w_n^2 and the
+    tangential |w_t|^2 are independent Exp(1) c_w^2), so E[cos] = 2/3 and E[v_out] = 2/3 E|v_out| n;
+    E|v_out|^2 = (1 - alpha_T) v^2 + alpha_T E|w|^2 = (1 - alpha_T) v^2 + 2 alpha_T c_w^2."""
+    vn = vx * nx + vy * ny + vz * nz
+    sp = 1.0 - g
+    dn = g * (2.0 / 3.0) * mean_diffuse_speed(v2, alpha_t, c_wall) - sp * 2.0 * vn
+    ex = sp * vx + dn * nx
+    ey = sp * vy + dn * ny
+    ez = sp * vz + dn * nz
+    e2 = v2 + g * alpha_t * (2.0 * c_wall * c_wall - v2)
+    return ex, ey, ez, e2

@@ -1,0 +1,145 @@
+"""Variance reduction of the DSMC drag (docs/dsmc.md, *Variance reduction*): which techniques a run uses,
+and the stratified (Neyman) allocation of the injected particles over species x face x face-cell strata.
+
+Both techniques are unbiased by construction; neither is a default of `run_dsmc` (without them every
+number is bit-identical to the engine before they existed):
+
+- "wall": Rao-Blackwellised wall tally. A hit adds m (v_in - E[v_out | v_in, n]) (the wall kernel's
+  conditional mean, `wall.expected_reflection`) instead of m (v_in - v_out); the particle flies on with its
+  sampled v_out. Each hit's difference v_out - E[v_out | history] has zero mean given everything before
+  it (tower property), so the sum over any number of hits keeps its expectation. Maxwell wall only.
+- "strata": each (species, face) group is cut into cells x cells cells of its face; a pilot run (its own
+  seed, proportional allocation) measures the standard deviation sigma_h of a particle's drag contribution
+  per stratum h, and the run gives stratum h the particle count n_h ~ (1 - eps) F_h sigma_h / sum(F sigma)
+  + eps F_h / sum(F) (Neyman allocation mixed with the proportional one, F_h the stratum's molecule flux),
+  at least one particle per stratum, weight F_h / n_h. For any fixed counts the stratified sum is
+  unbiased; the pilot only chooses the counts (and is independent of the run's particles).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from vleo.dsmc.injection import FACES, allocate
+from vleo.errors import VleoInputError
+
+TECHNIQUES = ("wall", "strata")
+MAX_CELLS = 8  # cells per face edge at most (8 x 8 per species and face)
+PILOT_FRACTION = 0.1  # pilot particles per particle of the run ...
+PILOT_MAX = 200_000  # ... at most
+PILOT_BATCHES = 16
+PILOT_PER_STRATUM = 16  # pilot particles per stratum on average, at least
+MIX_PROPORTIONAL = 0.1  # eps: share of the proportional allocation kept (bounds the loss if the pilot errs)
+PILOT_SEED_XOR = 0x5DEECE66DA5A5A5A  # pilot streams differ from the run's
+
+
+def parse_techniques(value) -> tuple[str, ...]:
+    """None, "", "none", a comma-separated string or a list -> the sorted tuple of techniques; VleoInputError
+    naming an unknown one."""
+    if value is None:
+        return ()
+    items = value.split(",") if isinstance(value, str) else list(value)
+    out = set()
+    for it in items:
+        name = str(it).strip().lower()
+        if name in ("", "none"):
+            continue
+        if name not in TECHNIQUES:
+            raise VleoInputError(f"variance_reduction: unknown technique {it!r} (choose from "
+                                 f"{', '.join(TECHNIQUES)} or none)")
+        out.add(name)
+    return tuple(t for t in TECHNIQUES if t in out)
+
+
+@dataclass(frozen=True)
+class Strata:
+    """Injection strata: per stratum the species, the box face, the molecule flux (1/s) and the box of its
+    face cell (lo, hi: (G, 3); along the face's normal axis the injection box's own extent)."""
+
+    species: np.ndarray
+    face: np.ndarray
+    flux: np.ndarray
+    lo: np.ndarray
+    hi: np.ndarray
+    cells: int
+
+    def __len__(self) -> int:
+        return len(self.flux)
+
+
+def whole_faces(flux, box) -> Strata:
+    """One stratum per (species, face) with flux, in the engine's group order (species-major)."""
+    ks, fs = np.nonzero(np.asarray(flux) > 0)
+    g = len(ks)
+    return Strata(ks.astype(np.int64), fs.astype(np.int64), np.asarray(flux)[ks, fs],
+                  np.tile(box.lo, (g, 1)), np.tile(box.hi, (g, 1)), 1)
+
+
+def face_cells(flux, box, cells: int) -> Strata:
+    """Every (species, face) with flux cut into cells x cells equal cells of the face (its two tangential
+    axes (axis + 1) % 3, (axis + 2) % 3); a cell carries 1/cells^2 of the face's flux (uniform on the face)."""
+    flux = np.asarray(flux, float)
+    t = np.linspace(0.0, 1.0, cells + 1)
+    ks, fs, fl, lo, hi = [], [], [], [], []
+    for k, f in zip(*np.nonzero(flux > 0)):
+        axis = FACES[f][0]
+        a1, a2 = (axis + 1) % 3, (axis + 2) % 3
+        ext = box.hi - box.lo
+        for i in range(cells):
+            for j in range(cells):
+                clo, chi = box.lo.copy(), box.hi.copy()
+                clo[a1], chi[a1] = box.lo[a1] + t[i] * ext[a1], box.lo[a1] + t[i + 1] * ext[a1]
+                clo[a2], chi[a2] = box.lo[a2] + t[j] * ext[a2], box.lo[a2] + t[j + 1] * ext[a2]
+                if i == cells - 1:
+                    chi[a1] = box.hi[a1]
+                if j == cells - 1:
+                    chi[a2] = box.hi[a2]
+                ks.append(k)
+                fs.append(f)
+                fl.append(flux[k, f] / cells**2)
+                lo.append(clo)
+                hi.append(chi)
+    return Strata(np.array(ks, np.int64), np.array(fs, np.int64), np.array(fl), np.array(lo), np.array(hi), cells)
+
+
+def plan_cells(n_per_batch: int, n_live: int, n_pilot: int) -> int:
+    """Cells per face edge: at most MAX_CELLS, PILOT_PER_STRATUM pilot particles per stratum on average, and
+    at least four particles per stratum in a batch of the run."""
+    k = min(MAX_CELLS, math.isqrt(max(n_pilot // (PILOT_PER_STRATUM * n_live), 0)),
+            math.isqrt(max(n_per_batch // (4 * n_live), 0)))
+    return max(k, 1)
+
+
+def pilot_particles(n_particles: int) -> int:
+    """Pilot size: PILOT_FRACTION of the run, at most PILOT_MAX, a multiple of PILOT_BATCHES."""
+    n = min(int(PILOT_FRACTION * n_particles), PILOT_MAX)
+    return n - n % PILOT_BATCHES
+
+
+def neyman_scores(strata: Strata, d_sum, d_sq, counts, weights, eps: float = MIX_PROPORTIONAL) -> np.ndarray:
+    """Allocation scores of the strata from a pilot: d_sum, d_sq the sums of a particle's weighted drag
+    contribution and its square over the pilot's `counts` particles per stratum (weights: the pilot's
+    molecules/s per particle). sigma_h = std(d) / weight (per molecule), score ~ (1 - eps) F sigma / sum +
+    eps F / sum(F); all scores > 0, so every stratum keeps particles."""
+    counts = np.asarray(counts, float)
+    mean = d_sum / counts
+    var = np.maximum(d_sq / counts - mean * mean, 0.0)
+    if np.all(counts > 1):
+        var *= counts / (counts - 1.0)
+    sigma = np.sqrt(var) / weights
+    neyman = strata.flux * sigma
+    prop = strata.flux / strata.flux.sum()
+    if not np.isfinite(neyman.sum()) or neyman.sum() <= 0:
+        return prop
+    return (1.0 - eps) * neyman / neyman.sum() + eps * prop
+
+
+def groups(strata: Strata, score, n_per_batch: int):
+    """Kernel group arrays (species, face, offset, weight, lo, hi) for `n_per_batch` particles split over the
+    strata in proportion to `score` (injection.allocate: largest remainder, >= 1 each)."""
+    count = allocate(score, n_per_batch)
+    offset = np.concatenate([[0], np.cumsum(count)]).astype(np.int64)
+    return strata.species, strata.face, offset, strata.flux / count, strata.lo, strata.hi
