@@ -66,6 +66,7 @@ dsmc:
     optimised: 1000000
     ring: 4000000
     aoa: 1000000
+  variance_reduction: [wall, strata]  # unbiased; the specular rings reach the target with ~3-5x fewer particles
   field_particles: 1000000         # flow-field maps (separate runs)
   # cases that also get density/velocity maps, as body:alpha_T=g[:aoa] (the paper's Figs. 13-17)
   field: ["reference:0.95", "opt-a-t0-s0.95:0.95", "opt-a-t25-s0.95:0.95", "opt-a-t25-s0.95:0.95:4", "ring2:0.95", "ring2:0.00"]

@@ -60,6 +60,7 @@ OPTIONS = {
         "--batches": (INT, 2, 4096, False, False), "--max-reflections": (INT, 1, 1e9, False, False),
         "--profile-bins": (INT, 1, 100000, False, False), "--field-margin": (F, 0, 100, False, False),
         "--species": ("str", ["Xe", ",", "O,Q", " "]),
+        "--variance-reduction": ("str", ["fast", "wall,antithetic"]),
         "--field-cells": ("str", ["abc", "0x5", "5", "1x1x1", "99999x10", "x"]),
         "--atmosphere": ("str", ["MISSING", "GARBAGE", "EMPTY"]),
         "--surface-out": ("str", ["DIRPATH", "UNDERFILE"]), "--profile-out": ("str", ["DIRPATH", "UNDERFILE"]),
@@ -255,7 +256,7 @@ def _leaves(node, path=()):
 
 # lists that may legitimately be empty: no ring bodies, no beyond-the-paper designs, no DSMC stability checks
 EMPTY_ALLOWED = {("grid", "rings"), ("grid", "ring_surfaces"), ("better_designs", "objectives"),
-                 ("stability", "dsmc_bodies"), ("appendages", "fly")}
+                 ("stability", "dsmc_bodies"), ("appendages", "fly"), ("dsmc", "variance_reduction")}
 
 
 def _bad_values(rng, value, path):

@@ -31,6 +31,7 @@ rule dsmc:
         seed=config["dsmc"]["seed"],
         batches=config["dsmc"]["batches"],
         wall_temperature_K=config["body"]["wall_temperature_K"],
+        variance_reduction=config["dsmc"]["variance_reduction"],
     script:
         "../scripts/dsmc_case.py"
 

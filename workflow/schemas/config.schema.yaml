@@ -269,6 +269,12 @@ properties:
             minimum: 1000
             default: 1000000
             description: fixed budget of the angle-of-attack cases (used when the target is 0)
+      variance_reduction:
+        type: array
+        items: {type: string, enum: [wall, strata]}
+        uniqueItems: true
+        default: []
+        description: "unbiased variance reduction of the DSMC cases (`run_dsmc(variance_reduction=...)`, docs/dsmc.md): `wall` tallies each Maxwell-wall hit with the kernel's expected re-emission (Rao-Blackwellised), `strata` runs a small pilot and gives the species x face-cell x speed-band strata Neyman-optimal particle counts; [] = the plain estimator (numbers bit-identical to before)"
       field_particles:
         type: integer
         minimum: 1000

@@ -20,6 +20,7 @@ common = dict(  # A_ref of the aligned body, also at angle of attack
     batches=int(p.batches),
     a_ref_m2=float(mesh_meta["a_ref_m2"]),
     moment_point=mesh_meta.get("moment_point_m"),  # a user body's cg (custom_bodies); else the volume centroid
+    variance_reduction=list(p.variance_reduction),  # docs/dsmc.md, Variance reduction
 )
 b = p.budget
 if b["target_cd_rel_stderr"] > 0:

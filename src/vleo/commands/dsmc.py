@@ -68,6 +68,10 @@ def add_parser(sub):
     p.add_argument("--field-cells", default="200x80", help="field grid NXxNY (default 200x80)")
     p.add_argument("--field-margin", type=float, default=0.1, help="free space around the body in the field, m")
     p.add_argument("--no-progress", action="store_true", help="no progress bar even on a terminal")
+    p.add_argument("--variance-reduction", default="none",
+                   help="comma-separated unbiased techniques: wall (Rao-Blackwellised wall tally, Maxwell wall), "
+                        "strata (pilot + Neyman allocation over species x face cells x speed bands), or none "
+                        "(default; docs/dsmc.md, Variance reduction)")
     p.add_argument("--out", required=True, help="RESULT.json")
     p.set_defaults(func=run)
 
@@ -103,6 +107,12 @@ def check_options(args) -> None:
     pf.number("--field-margin", args.field_margin, 0.0, 100.0, unit="m")
     if args.field_out:
         _field_spec(args)
+    from vleo.dsmc.variance import parse_techniques
+
+    try:
+        parse_techniques(args.variance_reduction)
+    except VleoInputError as exc:
+        raise VleoInputError(f"--variance-reduction: {exc}") from None
 
 
 def run(args) -> int:
@@ -135,7 +145,8 @@ def run(args) -> int:
         res = run_dsmc(mesh, atm, surface, args.particles, seed=args.seed, aoa_deg=args.aoa,
                        sideslip_deg=args.sideslip, a_ref_m2=args.a_ref,
                        threads=args.threads, batches=args.batches, field=field, progress=progress,
-                       max_reflections=args.max_reflections, profile_bins=args.profile_bins)
+                       max_reflections=args.max_reflections, profile_bins=args.profile_bins,
+                       variance_reduction=args.variance_reduction)
         out = res.to_dict()
         out["mesh"] = str(Path(args.mesh))
         if args.surface_out:

@@ -218,7 +218,7 @@ def _plan_injection(tm, atm, surface, drift, field, inject_faces, n_per_batch, b
     grp_weight = flux[ks, fs] / grp_count
     g = len(ks)  # every group starts on its whole face
     inj = Injection(ks.astype(np.int64), fs.astype(np.int64), grp_offset, grp_weight, box.lo, box.hi, drift,
-                    np.tile(box.lo, (g, 1)), np.tile(box.hi, (g, 1)))
+                    np.tile(box.lo, (g, 1)), np.tile(box.hi, (g, 1)), np.zeros(g), np.ones(g))
     if isinstance(surface, CllSurface):
         wall = Wall(WALL_CLL, 0.0, 0.0, float(surface.alpha_n), float(surface.sigma_t), c_wall)
     else:
@@ -249,7 +249,7 @@ def _allocate_tallies(tm, box, u, moment_point, field, profile_bins, batches, n_
     n_tri = len(tm.faces)
     tallies = Tallies(np.zeros((batches, n_species, 3)), np.zeros((batches, 3)), np.zeros(batches),
                       np.zeros((batches, N_STATS), np.int64), np.zeros(batches), np.zeros((n_slots, n_tri, N_TRI)),
-                      moment_point, np.zeros((n_slots, n_groups, 2)))
+                      moment_point, np.zeros((n_slots, n_groups, 3)))
     proj = tm.vertices @ u
     prof_s0 = float(proj.min())
     prof_edges = np.linspace(0.0, float(proj.max()) - prof_s0, int(profile_bins) + 1)
@@ -284,15 +284,17 @@ def _stratify(tm, box, flux, inj, gas, wall, bvh, work, u, moment_point, n_parti
     """The Injection of the stratified allocation (vleo.dsmc.variance): a pilot run with its own seed and
     proportional counts over the species x face x cell strata measures each stratum's spread of the drag
     contribution; the run's counts follow (Neyman, mixed with proportional). Returns (Injection, facts)."""
-    n_live = len(inj.grp_species)
+    n_groups = len(inj.grp_species) * (len(vr_mod.SPEED_BANDS) - 1)
     n_pilot = vr_mod.pilot_particles(n_particles)
     pb = vr_mod.PILOT_BATCHES
-    if n_pilot // pb < n_live:
-        return inj, {"strata": f"not used: a pilot of {n_pilot} particles is too small for {n_live} groups"}
+    cells = vr_mod.plan_cells(work.n_per_batch, n_groups, n_pilot)
+    if cells < 1:
+        return inj, {"strata": f"not used: {n_particles} particles are too few for {n_groups} species x face x "
+                               f"speed-band strata and their pilot"}
     t0 = time.perf_counter()
-    strata = vr_mod.face_cells(flux, box, vr_mod.plan_cells(work.n_per_batch, n_live, n_pilot))
-    p_inj = Injection(*vr_mod.groups(strata, strata.flux, n_pilot // pb)[:4], box.lo, box.hi, inj.drift,
-                      strata.lo, strata.hi)
+    strata = vr_mod.face_cells(flux, box, cells, vr_mod.SPEED_BANDS)
+    ks, fs, off, wgt, lo, hi, q0, q1 = vr_mod.groups(strata, strata.flux, n_pilot // pb)
+    p_inj = Injection(ks, fs, off, wgt, box.lo, box.hi, inj.drift, lo, hi, q0, q1)
     n_slots = _n_slots(pb, len(tm.faces))
     p_work = work._replace(seed=np.uint64(int(work.seed) ^ vr_mod.PILOT_SEED_XOR), n_per_batch=n_pilot // pb,
                            n_batches=pb, n_slots=n_slots)
@@ -300,12 +302,14 @@ def _stratify(tm, box, flux, inj, gas, wall, bvh, work, u, moment_point, n_parti
                                                          n_slots, len(strata))
     _trace(p_work, p_inj, gas, wall, bvh, p_tallies, p_field, p_profile, threads, False)
     d = p_tallies.grp.sum(axis=0)
-    score = vr_mod.neyman_scores(strata, d[:, 0], d[:, 1], np.diff(p_inj.grp_offset) * pb, p_inj.grp_weight)
-    ks, fs, off, wgt, lo, hi = vr_mod.groups(strata, score, work.n_per_batch)
+    score = vr_mod.neyman_scores(strata, d[:, 0], d[:, 1], np.diff(p_inj.grp_offset) * pb, p_inj.grp_weight,
+                                 d[:, 2])
+    ks, fs, off, wgt, lo, hi, q0, q1 = vr_mod.groups(strata, score, work.n_per_batch)
     facts = {"strata": len(strata), "cells_per_face_edge": strata.cells, "pilot_particles": n_pilot,
              "pilot_seed_xor": vr_mod.PILOT_SEED_XOR, "pilot_s": time.perf_counter() - t0,
              "proportional_share": vr_mod.MIX_PROPORTIONAL}
-    return Injection(ks, fs, off, wgt, box.lo, box.hi, inj.drift, lo, hi), facts
+    facts["speed_bands"] = len(vr_mod.SPEED_BANDS) - 1
+    return Injection(ks, fs, off, wgt, box.lo, box.hi, inj.drift, lo, hi, q0, q1), facts
 
 
 def _mean_err(a, batches):

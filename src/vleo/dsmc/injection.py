@@ -104,14 +104,17 @@ def inject_particle(inj, face, c, state):
     drifting distribution, tangential components Gaussian around the drift. Returns
     (px, py, pz, vx, vy, vz, state); the draws (normal speed, Gaussian pair, two face coordinates) are
     taken in this fixed order, so a particle's stream alone fixes where and how it enters."""
-    return inject_in_cell(inj.box_lo, inj.box_hi, inj.drift, face, c, state)
+    return inject_in_cell(inj.box_lo, inj.box_hi, inj.drift, face, c, 0.0, 1.0, state)
 
 
 @njit(cache=True, inline="always")
-def inject_in_cell(lo, hi, drift, face, c, state):
-    """`inject_particle` on the face `face` of the box [lo, hi]: the whole injection box, or (stratified
-    injection) the box of one cell of a face, whose extent along the face's normal axis is the injection
-    box's, so the particle starts on the injection box's face, uniform over the cell."""
+def inject_in_cell(lo, hi, drift, face, c, q0, q1, state):
+    """`inject_particle` on the face `face` of the box [lo, hi] with the tangential thermal speed in a
+    band: [lo, hi] is the whole injection box, or (stratified injection) the box of one cell of a face, whose
+    extent along the face's normal axis is the injection box's, so the particle starts on the injection box's
+    face, uniform over the cell; the Box-Muller uniform u1 of the tangential pair is drawn uniform on
+    (q0, q1) (the whole (0, 1): q0 = 0, q1 = 1, bit-identical to an unstratified draw), i.e. the tangential
+    thermal speed |v_t - V_t| = c sqrt(-ln u1) in the band of probability q1 - q0 (variance.py)."""
     axis = face // 2
     min_face = face % 2 == 0  # inward normal +axis
     sgn = 1.0 if min_face else -1.0
@@ -119,7 +122,7 @@ def inject_in_cell(lo, hi, drift, face, c, state):
     a2 = (axis + 2) % 3
     sig = c * np.sqrt(0.5)
     x, state = sample_flux_normal(sgn * drift[axis] / c, state)
-    z1, z2, state = _normal(state)
+    z1, z2, state = _normal_band(q0, q1, state)
     u1, state = next_uniform(state)
     u2, state = next_uniform(state)
     vx, vy, vz = place_on_axes(axis, sgn * x * c, drift[a1] + sig * z1, drift[a2] + sig * z2)
@@ -133,6 +136,16 @@ def _normal(state):
     """Standard normal pair by Box-Muller, and the advanced counter."""
     u1, state = next_uniform(state)
     u2, state = next_uniform(state)
+    r = np.sqrt(-2.0 * np.log(u1))
+    return r * np.cos(2.0 * np.pi * u2), r * np.sin(2.0 * np.pi * u2), state
+
+
+@njit(cache=True, inline="always")
+def _normal_band(q0, q1, state):
+    """`_normal` with its radius uniform u1 taken on (q0, q1): q0 + (q1 - q0) u1 (= u1 for (0, 1))."""
+    u1, state = next_uniform(state)
+    u2, state = next_uniform(state)
+    u1 = q0 + (q1 - q0) * u1
     r = np.sqrt(-2.0 * np.log(u1))
     return r * np.cos(2.0 * np.pi * u2), r * np.sin(2.0 * np.pi * u2), state
 

@@ -10,7 +10,8 @@ from collections import namedtuple
 
 import numpy as np
 
-_NO_CELLS = np.zeros((0, 3))  # default of Injection.grp_lo/grp_hi for callers without strata (bench.py)
+_NO_CELLS = np.zeros((0, 3))  # defaults of Injection's per-group cells and bands for callers without strata
+_NO_BANDS = np.zeros(0)  # (bench.py)
 
 # what to trace: seed, particles per batch, batches, work slots; the convex shortcut (no exit ray after a
 # reflection), the restart nudge off the wall (m) and the cap on wall hits per particle; rb_wall: tally each hit
@@ -20,10 +21,11 @@ Work = namedtuple("Work", ["seed", "n_per_batch", "n_batches", "n_slots", "conve
 
 # the free-stream source: (species, face) groups with their particle ranges [offset[i], offset[i+1]) in a
 # batch and weights (molecules/s per test particle); the injection box and the drift velocity (m/s); per group
-# the box whose face the group's particles start on (G, 3): the whole box, or a cell of a stratified face
+# the box whose face the group's particles start on (G, 3): the whole box, or a cell of a stratified face;
+# per group the band (q0, q1) of the Box-Muller radius uniform of the tangential thermal velocity ((0, 1): all)
 Injection = namedtuple("Injection", ["grp_species", "grp_face", "grp_offset", "grp_weight",
-                                     "box_lo", "box_hi", "drift", "grp_lo", "grp_hi"],
-                       defaults=(_NO_CELLS, _NO_CELLS))
+                                     "box_lo", "box_hi", "drift", "grp_lo", "grp_hi", "grp_q0", "grp_q1"],
+                       defaults=(_NO_CELLS, _NO_CELLS, _NO_BANDS, _NO_BANDS))
 
 # per species: molecular mass (kg) and most probable thermal speed sqrt(2kT/m) of the free stream (m/s)
 Gas = namedtuple("Gas", ["masses", "thermal_speeds"])
@@ -40,8 +42,8 @@ BvhArrays = namedtuple("BvhArrays", ["nodes", "first", "count", "tris", "normal"
 
 # per batch (rows): force per species (B, S, 3), moment (B, 3), heat (B), integer statistics (B, N_STATS),
 # largest relative speed change (B); per work slot: triangle tallies (slots, T, N_TRI); the moment point; per
-# work slot and group the sum and the sum of squares of the particles' drag contributions (slots, G, 2): the
-# variances per group that a pilot run hands to the stratified allocation
+# work slot and group the sum and the sum of squares of the particles' drag contributions and their wall hits
+# (slots, G, 3): the spread and cost per group that a pilot run hands to the stratified allocation
 Tallies = namedtuple("Tallies", ["force", "moment", "heat", "stats", "speed_dev", "tri", "ref_point", "grp"])
 
 # flow-field grid in the slab zlo < z < zhi: lower corner (x, y), cell size (x, y), per-slot cells

@@ -193,9 +193,11 @@ def trace_chunk(p0, p1, work, inj, gas, wall, bvh, tallies, field, profile):
                 glo, ghi = inj.grp_lo[grp], inj.grp_hi[grp]  # the face (or face cell) the group starts on
                 fx = fy = fz = 0.0
                 d_sum = d_sq = 0.0  # the group's per-particle drag contributions: sum and sum of squares
+                g_hits = 0
                 for i in range(lo_i, hi_i):
                     state = stream_key(work.seed, b * n_per_batch + i)
-                    px, py, pz, vx, vy, vz, state = inject_in_cell(glo, ghi, inj.drift, face, c, state)
+                    px, py, pz, vx, vy, vz, state = inject_in_cell(glo, ghi, inj.drift, face, c, inj.grp_q0[grp],
+                                                                   inj.grp_q1[grp], state)
                     skip = -1
                     hits = 0
                     pd = 0.0
@@ -262,8 +264,10 @@ def trace_chunk(p0, p1, work, inj, gas, wall, bvh, tallies, field, profile):
                         max_hits = max(max_hits, hits)
                         d_sum += pd
                         d_sq += pd * pd
+                        g_hits += hits
                 grp_t[grp, 0] += d_sum
                 grp_t[grp, 1] += d_sq
+                grp_t[grp, 2] += g_hits
                 b_force[b, k, 0] += fx
                 b_force[b, k, 1] += fy
                 b_force[b, k, 2] += fz

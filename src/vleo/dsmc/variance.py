@@ -8,12 +8,14 @@ number is bit-identical to the engine before they existed):
   conditional mean, `wall.expected_reflection`) instead of m (v_in - v_out); the particle flies on with its
   sampled v_out. Each hit's difference v_out - E[v_out | history] has zero mean given everything before
   it (tower property), so the sum over any number of hits keeps its expectation. Maxwell wall only.
-- "strata": each (species, face) group is cut into cells x cells cells of its face; a pilot run (its own
-  seed, proportional allocation) measures the standard deviation sigma_h of a particle's drag contribution
-  per stratum h, and the run gives stratum h the particle count n_h ~ (1 - eps) F_h sigma_h / sum(F sigma)
-  + eps F_h / sum(F) (Neyman allocation mixed with the proportional one, F_h the stratum's molecule flux),
-  at least one particle per stratum, weight F_h / n_h. For any fixed counts the stratified sum is
-  unbiased; the pilot only chooses the counts (and is independent of the run's particles).
+- "strata": each (species, face) group is cut into cells x cells cells of its face and, across them, into
+  bands of the tangential thermal speed (SPEED_BANDS of the Box-Muller radius -ln u1 ~ Exp(1)); a pilot
+  run (its own seed, proportional allocation) measures per stratum h the standard deviation sigma_h of a
+  particle's drag contribution and its cost c_h (1 + wall hits per particle), and the run gives stratum h
+  the count n_h ~ (1 - eps) F_h sigma_h / sqrt(c_h) / sum + eps F_h / sum(F) (Neyman's allocation with
+  costs, mixed with the proportional one; F_h the stratum's molecule flux), at least one particle per
+  stratum, weight F_h / n_h. For any fixed counts the stratified sum is unbiased; the pilot only chooses
+  the counts (and is independent of the run's particles).
 """
 
 from __future__ import annotations
@@ -32,6 +34,9 @@ PILOT_FRACTION = 0.1  # pilot particles per particle of the run ...
 PILOT_MAX = 200_000  # ... at most
 PILOT_BATCHES = 16
 PILOT_PER_STRATUM = 16  # pilot particles per stratum on average, at least
+# bands of t = -ln u1 (the squared tangential thermal speed over c^2; Exp(1)): the specular rings' drag
+# variance sits in the fast tail (particles crossing the flow steeply onto the mirrors), docs/dsmc.md
+SPEED_BANDS = (0.0, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0, math.inf)
 MIX_PROPORTIONAL = 0.1  # eps: share of the proportional allocation kept (bounds the loss if the pilot errs)
 PILOT_SEED_XOR = 0x5DEECE66DA5A5A5A  # pilot streams differ from the run's
 
@@ -65,6 +70,13 @@ class Strata:
     lo: np.ndarray
     hi: np.ndarray
     cells: int
+    q0: np.ndarray = None  # band of the Box-Muller radius uniform u1 (None: (0, 1) for every stratum)
+    q1: np.ndarray = None
+
+    def __post_init__(self):
+        if self.q0 is None:
+            object.__setattr__(self, "q0", np.zeros(len(self.flux)))
+            object.__setattr__(self, "q1", np.ones(len(self.flux)))
 
     def __len__(self) -> int:
         return len(self.flux)
@@ -78,12 +90,21 @@ def whole_faces(flux, box) -> Strata:
                   np.tile(box.lo, (g, 1)), np.tile(box.hi, (g, 1)), 1)
 
 
-def face_cells(flux, box, cells: int) -> Strata:
+def speed_bands(edges=SPEED_BANDS):
+    """(q0, q1, probability) of the bands t in [t_a, t_b) of t = -ln u1: u1 in (e^-t_b, e^-t_a)."""
+    t = np.asarray(edges, float)
+    q = np.exp(-t)  # descending, q[0] = 1, q[-1] = 0
+    return q[1:], q[:-1], q[:-1] - q[1:]
+
+
+def face_cells(flux, box, cells: int, bands=(0.0, math.inf)) -> Strata:
     """Every (species, face) with flux cut into cells x cells equal cells of the face (its two tangential
-    axes (axis + 1) % 3, (axis + 2) % 3); a cell carries 1/cells^2 of the face's flux (uniform on the face)."""
+    axes (axis + 1) % 3, (axis + 2) % 3) times the tangential-speed bands `bands` (edges of -ln u1); a stratum
+    carries its cell's share 1/cells^2 (uniform on the face) times its band's probability of the flux."""
     flux = np.asarray(flux, float)
     t = np.linspace(0.0, 1.0, cells + 1)
-    ks, fs, fl, lo, hi = [], [], [], [], []
+    bq0, bq1, bp = speed_bands(bands)
+    ks, fs, fl, lo, hi, q0, q1 = [], [], [], [], [], [], []
     for k, f in zip(*np.nonzero(flux > 0)):
         axis = FACES[f][0]
         a1, a2 = (axis + 1) % 3, (axis + 2) % 3
@@ -97,20 +118,24 @@ def face_cells(flux, box, cells: int) -> Strata:
                     chi[a1] = box.hi[a1]
                 if j == cells - 1:
                     chi[a2] = box.hi[a2]
-                ks.append(k)
-                fs.append(f)
-                fl.append(flux[k, f] / cells**2)
-                lo.append(clo)
-                hi.append(chi)
-    return Strata(np.array(ks, np.int64), np.array(fs, np.int64), np.array(fl), np.array(lo), np.array(hi), cells)
+                for a, b, p in zip(bq0, bq1, bp):
+                    ks.append(k)
+                    fs.append(f)
+                    fl.append(flux[k, f] / cells**2 * p)
+                    lo.append(clo)
+                    hi.append(chi)
+                    q0.append(a)
+                    q1.append(b)
+    return Strata(np.array(ks, np.int64), np.array(fs, np.int64), np.array(fl), np.array(lo), np.array(hi), cells,
+                  np.array(q0), np.array(q1))
 
 
-def plan_cells(n_per_batch: int, n_live: int, n_pilot: int) -> int:
-    """Cells per face edge: at most MAX_CELLS, PILOT_PER_STRATUM pilot particles per stratum on average, and
-    at least four particles per stratum in a batch of the run."""
-    k = min(MAX_CELLS, math.isqrt(max(n_pilot // (PILOT_PER_STRATUM * n_live), 0)),
-            math.isqrt(max(n_per_batch // (4 * n_live), 0)))
-    return max(k, 1)
+def plan_cells(n_per_batch: int, n_groups: int, n_pilot: int) -> int:
+    """Cells per face edge for `n_groups` (species, face, speed band) groups: at most MAX_CELLS,
+    PILOT_PER_STRATUM pilot particles per stratum on average, and at least four particles per stratum in a
+    batch of the run (0: too few particles for the strata)."""
+    return min(MAX_CELLS, math.isqrt(max(n_pilot // (PILOT_PER_STRATUM * n_groups), 0)),
+               math.isqrt(max(n_per_batch // (4 * n_groups), 0)))
 
 
 def pilot_particles(n_particles: int) -> int:
@@ -119,18 +144,21 @@ def pilot_particles(n_particles: int) -> int:
     return n - n % PILOT_BATCHES
 
 
-def neyman_scores(strata: Strata, d_sum, d_sq, counts, weights, eps: float = MIX_PROPORTIONAL) -> np.ndarray:
+def neyman_scores(strata: Strata, d_sum, d_sq, counts, weights, hits=None,
+                  eps: float = MIX_PROPORTIONAL) -> np.ndarray:
     """Allocation scores of the strata from a pilot: d_sum, d_sq the sums of a particle's weighted drag
     contribution and its square over the pilot's `counts` particles per stratum (weights: the pilot's
-    molecules/s per particle). sigma_h = std(d) / weight (per molecule), score ~ (1 - eps) F sigma / sum +
-    eps F / sum(F); all scores > 0, so every stratum keeps particles."""
+    molecules/s per particle), hits their wall hits (cost c = 1 + hits per particle; None: c = 1).
+    sigma_h = std(d) / weight (per molecule), score ~ (1 - eps) F sigma / sqrt(c) / sum + eps F / sum(F);
+    all scores > 0, so every stratum keeps particles."""
     counts = np.asarray(counts, float)
     mean = d_sum / counts
     var = np.maximum(d_sq / counts - mean * mean, 0.0)
     if np.all(counts > 1):
         var *= counts / (counts - 1.0)
     sigma = np.sqrt(var) / weights
-    neyman = strata.flux * sigma
+    cost = 1.0 if hits is None else 1.0 + np.asarray(hits, float) / counts
+    neyman = strata.flux * sigma / np.sqrt(cost)
     prop = strata.flux / strata.flux.sum()
     if not np.isfinite(neyman.sum()) or neyman.sum() <= 0:
         return prop
@@ -142,4 +170,4 @@ def groups(strata: Strata, score, n_per_batch: int):
     strata in proportion to `score` (injection.allocate: largest remainder, >= 1 each)."""
     count = allocate(score, n_per_batch)
     offset = np.concatenate([[0], np.cumsum(count)]).astype(np.int64)
-    return strata.species, strata.face, offset, strata.flux / count, strata.lo, strata.hi
+    return strata.species, strata.face, offset, strata.flux / count, strata.lo, strata.hi, strata.q0, strata.q1
