@@ -33,10 +33,11 @@ MAX_CELLS = 8  # cells per face edge at most (8 x 8 per species and face)
 PILOT_FRACTION = 0.1  # pilot particles per particle of the run ...
 PILOT_MAX = 200_000  # ... at most
 PILOT_BATCHES = 16
-PILOT_PER_STRATUM = 16  # pilot particles per stratum on average, at least
+PILOT_PER_STRATUM = 32  # pilot particles per stratum on average, at least
 # bands of t = -ln u1 (the squared tangential thermal speed over c^2; Exp(1)): the specular rings' drag
 # variance sits in the fast tail (particles crossing the flow steeply onto the mirrors), docs/dsmc.md
 SPEED_BANDS = (0.0, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0, math.inf)
+SHRINK_COUNT = 1.0  # pilot particles' worth of pooled (species, face) variance in each stratum's estimate
 MIX_PROPORTIONAL = 0.1  # eps: share of the proportional allocation kept (bounds the loss if the pilot errs)
 PILOT_SEED_XOR = 0x5DEECE66DA5A5A5A  # pilot streams differ from the run's
 
@@ -132,10 +133,10 @@ def face_cells(flux, box, cells: int, bands=(0.0, math.inf)) -> Strata:
 
 def plan_cells(n_per_batch: int, n_groups: int, n_pilot: int) -> int:
     """Cells per face edge for `n_groups` (species, face, speed band) groups: at most MAX_CELLS,
-    PILOT_PER_STRATUM pilot particles per stratum on average, and at least four particles per stratum in a
+    PILOT_PER_STRATUM pilot particles per stratum on average, and at least two particles per stratum in a
     batch of the run (0: too few particles for the strata)."""
     return min(MAX_CELLS, math.isqrt(max(n_pilot // (PILOT_PER_STRATUM * n_groups), 0)),
-               math.isqrt(max(n_per_batch // (4 * n_groups), 0)))
+               math.isqrt(max(n_per_batch // (2 * n_groups), 0)))
 
 
 def pilot_particles(n_particles: int) -> int:
@@ -149,14 +150,20 @@ def neyman_scores(strata: Strata, d_sum, d_sq, counts, weights, hits=None,
     """Allocation scores of the strata from a pilot: d_sum, d_sq the sums of a particle's weighted drag
     contribution and its square over the pilot's `counts` particles per stratum (weights: the pilot's
     molecules/s per particle), hits their wall hits (cost c = 1 + hits per particle; None: c = 1).
-    sigma_h = std(d) / weight (per molecule), score ~ (1 - eps) F sigma / sqrt(c) / sum + eps F / sum(F);
-    all scores > 0, so every stratum keeps particles."""
+    sigma_h = std(z) of the per-molecule contribution z = d / weight, its variance shrunk towards the pooled
+    within-stratum variance of the stratum's (species, face, speed band) over the face cells with SHRINK_COUNT pseudo-particles (a stratum
+    that a small pilot saw few or no hits in must not be starved), score ~ (1 - eps) F sigma / sqrt(c) / sum
+    + eps F / sum(F); all scores > 0, so every stratum keeps particles."""
     counts = np.asarray(counts, float)
-    mean = d_sum / counts
-    var = np.maximum(d_sq / counts - mean * mean, 0.0)
-    if np.all(counts > 1):
-        var *= counts / (counts - 1.0)
-    sigma = np.sqrt(var) / weights
+    z1, z2 = d_sum / weights, d_sq / weights**2  # per molecule
+    mean = z1 / counts
+    ss = np.maximum(z2 - z1 * mean, 0.0)  # sum of squared deviations within the stratum
+    _, parent = np.unique(np.column_stack([strata.species, strata.face, strata.q0]), axis=0, return_inverse=True)
+    parent = parent.ravel()
+    n_par = np.bincount(parent, counts)[parent]
+    var_par = np.bincount(parent, ss)[parent] / np.maximum(n_par - 1.0, 1.0)
+    var = (ss + SHRINK_COUNT * var_par) / (np.maximum(counts - 1.0, 0.0) + SHRINK_COUNT)
+    sigma = np.sqrt(var)
     cost = 1.0 if hits is None else 1.0 + np.asarray(hits, float) / counts
     neyman = strata.flux * sigma / np.sqrt(cost)
     prop = strata.flux / strata.flux.sum()
