@@ -141,8 +141,9 @@ def test_ring_variance_reduction_agrees_with_plain_estimator(atm, ring, s):
 
 
 def test_variance_reduction_same_numbers_on_1_and_2_threads(atm, ring):
-    a = run_dsmc(ring, atm, Surface(0.2, 0.2), 40_000, seed=3, threads=1, batches=16, variance_reduction=VR)
-    b = run_dsmc(ring, atm, Surface(0.2, 0.2), 40_000, seed=3, threads=2, batches=16, variance_reduction=VR)
+    a = run_dsmc(ring, atm, Surface(0.2, 0.2), 100_000, seed=3, threads=1, batches=16, variance_reduction=VR)
+    b = run_dsmc(ring, atm, Surface(0.2, 0.2), 100_000, seed=3, threads=2, batches=16, variance_reduction=VR)
+    assert a.to_dict()["variance_reduction"]["strata"] > 0  # the pilot and the strata ran
     assert np.array_equal(a.batch_drag_N, b.batch_drag_N) and a.heat_W == b.heat_W
     assert np.array_equal(a.surface.force, b.surface.force)
 

@@ -33,7 +33,8 @@ MAX_CELLS = 8  # cells per face edge at most (8 x 8 per species and face)
 PILOT_FRACTION = 0.1  # pilot particles per particle of the run ...
 PILOT_MAX = 200_000  # ... at most
 PILOT_BATCHES = 16
-PILOT_PER_STRATUM = 32  # pilot particles per stratum on average, at least
+PILOT_PER_STRATUM = 32  # pilot particles per stratum on average, at least (for cells > 1) ...
+PILOT_MIN_PER_STRATUM = PILOT_BATCHES  # ... and for whole faces (cells = 1): one per stratum in each pilot batch
 # bands of t = -ln u1 (the squared tangential thermal speed over c^2; Exp(1)): the specular rings' drag
 # variance sits in the fast tail (particles crossing the flow steeply onto the mirrors), docs/dsmc.md
 SPEED_BANDS = (0.0, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0, math.inf)
@@ -134,9 +135,13 @@ def face_cells(flux, box, cells: int, bands=(0.0, math.inf)) -> Strata:
 def plan_cells(n_per_batch: int, n_groups: int, n_pilot: int) -> int:
     """Cells per face edge for `n_groups` (species, face, speed band) groups: at most MAX_CELLS,
     PILOT_PER_STRATUM pilot particles per stratum on average, and at least two particles per stratum in a
-    batch of the run (0: too few particles for the strata)."""
-    return min(MAX_CELLS, math.isqrt(max(n_pilot // (PILOT_PER_STRATUM * n_groups), 0)),
-               math.isqrt(max(n_per_batch // (2 * n_groups), 0)))
+    batch of the run; 1 (whole faces) down to PILOT_MIN_PER_STRATUM pilot particles and one particle per
+    stratum and batch (0: too few particles for the strata)."""
+    k = min(MAX_CELLS, math.isqrt(max(n_pilot // (PILOT_PER_STRATUM * n_groups), 0)),
+            math.isqrt(max(n_per_batch // (2 * n_groups), 0)))
+    if k == 0 and n_pilot >= PILOT_MIN_PER_STRATUM * n_groups and n_per_batch >= n_groups:
+        k = 1  # whole faces x speed bands: the study's 1e5-particle budget pilots see the strata's variance too
+    return k
 
 
 def pilot_particles(n_particles: int) -> int:
