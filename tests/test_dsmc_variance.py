@@ -157,3 +157,21 @@ def test_variance_reduction_bad_input(atm):
     # too few particles for a pilot: the run goes on without strata and says so
     res = run_dsmc(box, atm, Surface(1, 1), 2_000, batches=4, threads=1, variance_reduction="strata")
     assert "not used" in res.to_dict()["variance_reduction"]["strata"]
+
+
+def test_cli_variance_reduction(tmp_path):
+    """`vleo dsmc --variance-reduction wall,strata` runs both and says so in the JSON (new key, old keys kept)."""
+    import json
+
+    from vleo.cli import main
+
+    trimesh.creation.box([0.3, 0.2, 0.1]).export(tmp_path / "box.stl")
+    argv = ["dsmc", str(tmp_path / "box.stl"), "--alpha-t", "0.9", "--g", "0.9", "--particles", "100000", "--seed",
+            "2", "--batches", "8", "--threads", "1", "--no-progress"]
+    assert main(argv + ["--variance-reduction", "wall,strata", "--out", str(tmp_path / "vr.json")]) == 0
+    assert main(argv + ["--out", str(tmp_path / "plain.json")]) == 0
+    vr, plain = (json.loads((tmp_path / f"{n}.json").read_text()) for n in ("vr", "plain"))
+    assert vr["variance_reduction"]["techniques"] == ["wall", "strata"] and vr["variance_reduction"]["strata"] > 0
+    assert plain["variance_reduction"] == {"techniques": []}
+    assert list(plain) == list(vr)  # the same keys in the same order, with or without the techniques
+    assert _z(vr["drag_N"], plain["drag_N"], vr["drag_stderr_N"], plain["drag_stderr_N"]) < K_SIGMA
