@@ -45,6 +45,7 @@ def main(argv=None):
     ap.add_argument("--batches", type=int, default=64)
     ap.add_argument("--seed", type=int, default=11)
     ap.add_argument("--out", default=None)
+    ap.add_argument("--only", default=None, help="comma-separated case names (reference, opt-a-t0, sphere, ring1, ...)")
     args = ap.parse_args(argv)
 
     from vleo.dsmc import run_dsmc
@@ -53,7 +54,10 @@ def main(argv=None):
 
     atm = Atmosphere.paper_350km()
     rows = []
+    only = None if args.only is None else set(args.only.split(","))
     for name, mesh, s in cases():
+        if only is not None and name not in only:
+            continue
         run_dsmc(mesh, atm, Surface(s, s), 10_000, seed=0, threads=1, batches=4)  # warm-up (kernels loaded)
         for vr in SETTINGS:
             t0 = time.process_time()

@@ -280,11 +280,13 @@ def _trace(work, inj, gas, wall, bvh, tallies, field, profile, threads, progress
     return time.perf_counter() - t_trace, used_threads
 
 
-def _stratify(tm, box, flux, inj, gas, wall, bvh, work, u, moment_point, n_particles, threads):
+def _stratify(tm, box, flux, inj, gas, wall, bvh, work, u, moment_point, n_particles, threads, mesh_convex):
     """The Injection of the stratified allocation (vleo.dsmc.variance): a pilot run with its own seed and
     proportional counts over the species x face x cell strata measures each stratum's spread of the drag
-    contribution; the run's counts follow (Neyman, mixed with proportional). Returns (Injection, facts)."""
-    n_groups = len(inj.grp_species) * (len(vr_mod.SPEED_BANDS) - 1)
+    contribution; the run's counts follow (Neyman, mixed with proportional). Speed bands only on non-convex
+    meshes (vr_mod.bands_for). Returns (Injection, facts)."""
+    bands = vr_mod.bands_for(mesh_convex)
+    n_groups = len(inj.grp_species) * (len(bands) - 1)
     n_pilot = vr_mod.pilot_particles(n_particles)
     pb = vr_mod.PILOT_BATCHES
     cells = vr_mod.plan_cells(work.n_per_batch, n_groups, n_pilot)
@@ -292,7 +294,7 @@ def _stratify(tm, box, flux, inj, gas, wall, bvh, work, u, moment_point, n_parti
         return inj, {"strata": f"not used: {n_particles} particles are too few for {n_groups} species x face x "
                                f"speed-band strata and their pilot"}
     t0 = time.perf_counter()
-    strata = vr_mod.face_cells(flux, box, cells, vr_mod.SPEED_BANDS)
+    strata = vr_mod.face_cells(flux, box, cells, bands)
     ks, fs, off, wgt, lo, hi, q0, q1 = vr_mod.groups(strata, strata.flux, n_pilot // pb)
     p_inj = Injection(ks, fs, off, wgt, box.lo, box.hi, inj.drift, lo, hi, q0, q1)
     n_slots = _n_slots(pb, len(tm.faces))
@@ -308,7 +310,7 @@ def _stratify(tm, box, flux, inj, gas, wall, bvh, work, u, moment_point, n_parti
     facts = {"strata": len(strata), "cells_per_face_edge": strata.cells, "pilot_particles": n_pilot,
              "pilot_seed_xor": vr_mod.PILOT_SEED_XOR, "pilot_s": time.perf_counter() - t0,
              "proportional_share": vr_mod.MIX_PROPORTIONAL}
-    facts["speed_bands"] = len(vr_mod.SPEED_BANDS) - 1
+    facts["speed_bands"] = len(bands) - 1
     return Injection(ks, fs, off, wgt, box.lo, box.hi, inj.drift, lo, hi, q0, q1), facts
 
 
@@ -443,7 +445,8 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface | CllSurface | None, n_part
     if moment_point is None:
         moment_point = tm.center_mass if tm.is_volume else tm.centroid
     moment_point = np.asarray(moment_point, float)
-    convex = bool(convex_shortcut) and is_convex(tm)
+    mesh_convex = is_convex(tm)
+    convex = bool(convex_shortcut) and mesh_convex
     n_slots = _n_slots(batches, len(tm.faces))
     nudge = 1e-9 * float(np.max(box.hi - box.lo))  # restart off the wall, relative to the box size
     work = Work(np.uint64(seed), n_per_batch, batches, n_slots, convex, nudge, int(max_reflections),
@@ -451,7 +454,7 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface | CllSurface | None, n_part
     vr_facts = {"techniques": list(techniques)}
     if "strata" in techniques:
         inj, facts = _stratify(tm, box, flux, inj, gas, wall, bvh, work, u, moment_point, n_per_batch * batches,
-                               threads)
+                               threads, mesh_convex)
         vr_facts |= facts
     tallies, field_rec, profile_rec, prof_edges = _allocate_tallies(tm, box, u, moment_point, field, profile_bins,
                                                                     batches, len(atm.species), n_slots,

@@ -92,6 +92,13 @@ def whole_faces(flux, box) -> Strata:
                   np.tile(box.lo, (g, 1)), np.tile(box.hi, (g, 1)), 1)
 
 
+def bands_for(convex: bool):
+    """Speed bands of a mesh: SPEED_BANDS for non-convex ones (multiple reflections: the rings' variance is in
+    the fast tangential tail), one band on convex ones (a particle hits at most once and the variance is the
+    hit/miss at the shadow's edge: the strata's budget goes to finer face cells instead)."""
+    return (0.0, math.inf) if convex else SPEED_BANDS
+
+
 def speed_bands(edges=SPEED_BANDS):
     """(q0, q1, probability) of the bands t in [t_a, t_b) of t = -ln u1: u1 in (e^-t_b, e^-t_a)."""
     t = np.asarray(edges, float)
