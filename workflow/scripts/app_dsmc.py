@@ -6,7 +6,7 @@ from vleo.dsmc import load_mesh
 from vleo.io import read_json, write_json
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.surface import Surface
-from vleo.study.adapter import setup
+from vleo.study.adapter import rule_threads, setup
 from vleo.study.appendage_study import run_case
 
 log = setup(snakemake, numba=True)
@@ -15,7 +15,7 @@ meta, base_meta = read_json(inp.meta), read_json(inp.base_meta)
 atm = Atmosphere.from_table(read_json(inp.atmosphere))
 surface = Surface(float(w.alpha), float(w.g), p.wall_temperature_K)
 row = run_case(load_mesh(inp.mesh), meta["face_part"], meta["part_names"], atm, surface, float(w.aoa),
-               int(p.particles), int(p.seeds), int(p.seed), int(p.batches), snakemake.threads,
+               int(p.particles), int(p.seeds), int(p.seed), int(p.batches), rule_threads(snakemake),
                float(meta["a_ref_m2"]), base_mesh=load_mesh(inp.base), base_a_ref_m2=float(base_meta["a_ref_m2"]))
 row = dict(config=w.app, cant_deg=float(w.cant), base=Path(inp.base).stem,
            alpha_t=float(w.alpha), g=float(w.g), aoa_deg=float(w.aoa), a_ref_m2=float(meta["a_ref_m2"]),

@@ -5,14 +5,14 @@ from vleo.dsmc.field import mid_plane_outline
 from vleo.io import read_json
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.surface import Surface
-from vleo.study.adapter import setup
+from vleo.study.adapter import rule_threads, setup
 
 log = setup(snakemake, numba=True)
 w, p, out = snakemake.wildcards, snakemake.params, snakemake.output
 mesh = load_mesh(snakemake.input.mesh)
 res = run_dsmc(mesh, Atmosphere.from_table(read_json(snakemake.input.atmosphere)),
                Surface(float(w.alpha), float(w.g), p.wall_temperature_K), n_particles=int(p.particles),
-               seed=int(p.seed), aoa_deg=float(w.aoa), threads=snakemake.threads, batches=int(p.batches),
+               seed=int(p.seed), aoa_deg=float(w.aoa), threads=rule_threads(snakemake), batches=int(p.batches),
                field=FieldSpec(nx=int(p.cells[0]), ny=int(p.cells[1])))
 field = res.field
 outline = mid_plane_outline(mesh, 0.5 * sum(field.z_range))

@@ -6,7 +6,7 @@ from vleo.dsmc import load_mesh
 from vleo.io import read_json
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.surface import Surface
-from vleo.study.adapter import setup
+from vleo.study.adapter import rule_threads, setup
 from vleo.study.appendage_study import species_rows
 from vleo.study.tables import write_table
 
@@ -17,7 +17,7 @@ meta = read_json(snakemake.input.meta)
 s = float(sp["surface"])
 rows = species_rows(load_mesh(snakemake.input.mesh), Atmosphere.from_table(read_json(snakemake.input.atmosphere)),
                     Surface(s, s, p.wall_temperature_K), sp["species"], int(p.particles), int(p.seed),
-                    int(p.batches), snakemake.threads, float(meta["a_ref_m2"]))
+                    int(p.batches), rule_threads(snakemake), float(meta["a_ref_m2"]))
 df = pd.DataFrame(rows)
 df.insert(0, "config", f"{sp['config']}-c{sp['cant_deg']}")
 write_table(df, out.csv, out.md, f"Panel model vs DSMC per species: {sp['config']}, cant {sp['cant_deg']}°, "

@@ -5,7 +5,7 @@ from vleo.dsmc.precision import run_dsmc_to_precision
 from vleo.io import read_json, write_json
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.surface import Surface
-from vleo.study.adapter import setup
+from vleo.study.adapter import rule_threads, setup
 
 log = setup(snakemake, numba=True)
 w, p = snakemake.wildcards, snakemake.params
@@ -16,7 +16,7 @@ atm = Atmosphere.from_table(read_json(snakemake.input.atmosphere))
 common = dict(  # A_ref of the aligned body, also at angle of attack
     seed=int(p.seed),
     aoa_deg=float(w.aoa),
-    threads=snakemake.threads,
+    threads=rule_threads(snakemake),
     batches=int(p.batches),
     a_ref_m2=float(mesh_meta["a_ref_m2"]),
     moment_point=mesh_meta.get("moment_point_m"),  # a user body's cg (custom_bodies); else the volume centroid

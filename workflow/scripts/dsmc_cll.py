@@ -5,7 +5,7 @@ from vleo.dsmc.precision import run_dsmc_to_precision
 from vleo.io import read_json, write_json
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.surface import CllSurface
-from vleo.study.adapter import setup
+from vleo.study.adapter import rule_threads, setup
 
 log = setup(snakemake, numba=True)
 w, p, i = snakemake.wildcards, snakemake.params, snakemake.input
@@ -13,7 +13,7 @@ wall = read_json(i.wall)
 surface = CllSurface(float(wall["alpha_n"]), float(wall["sigma_t"]), float(wall["wall_temperature_K"]))
 mesh = load_mesh(i.mesh)
 atm = Atmosphere.from_table(read_json(i.atmosphere))
-common = dict(seed=int(p.seed), aoa_deg=0.0, threads=snakemake.threads, batches=int(p.batches),
+common = dict(seed=int(p.seed), aoa_deg=0.0, threads=rule_threads(snakemake), batches=int(p.batches),
               a_ref_m2=float(read_json(i.meta)["a_ref_m2"]))
 b = p.budget
 if b["target_cd_rel_stderr"] > 0:

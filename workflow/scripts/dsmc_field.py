@@ -5,7 +5,7 @@ from vleo.dsmc.field import mid_plane_outline
 from vleo.io import read_json
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.surface import Surface
-from vleo.study.adapter import setup
+from vleo.study.adapter import rule_threads, setup
 
 log = setup(snakemake, numba=True)
 w, p, out = snakemake.wildcards, snakemake.params, snakemake.output
@@ -17,7 +17,7 @@ res = run_dsmc(
     n_particles=int(p.particles),
     seed=int(p.seed),
     aoa_deg=float(w.aoa),
-    threads=snakemake.threads,
+    threads=rule_threads(snakemake),
     batches=int(p.batches),
     field=FieldSpec(nx=int(p.cells[0]), ny=int(p.cells[1])),
 )

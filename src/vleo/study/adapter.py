@@ -15,8 +15,15 @@ def setup(snakemake, numba: bool = False) -> logging.Logger:
                         format="%(asctime)s %(levelname)s %(message)s", force=True)
     log = logging.getLogger(snakemake.rule)
     if numba:
-        log.info("numba threads: %d", set_threads(snakemake.threads))
+        log.info("numba threads: %d", rule_threads(snakemake))
     return log
+
+
+def rule_threads(snakemake) -> int:
+    """The rule's `threads:` clamped to what numba may use here (NUMBA_NUM_THREADS caps it, e.g. a test
+    run with NUMBA_NUM_THREADS=1 on a rule declaring 2), and set for numba. Pass this, not
+    snakemake.threads, to run_dsmc: results do not depend on the thread count."""
+    return set_threads(snakemake.threads)
 
 
 def set_threads(threads: int) -> int:
