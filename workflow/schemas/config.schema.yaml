@@ -273,8 +273,8 @@ properties:
         type: array
         items: {type: string, enum: [wall, strata]}
         uniqueItems: true
-        default: []
-        description: "unbiased variance reduction of the DSMC cases (`run_dsmc(variance_reduction=...)`, docs/dsmc.md): `wall` tallies each Maxwell-wall hit with the kernel's expected re-emission (Rao-Blackwellised), `strata` runs a small pilot and gives the species x face-cell x speed-band strata Neyman-optimal particle counts; [] = the plain estimator (numbers bit-identical to before)"
+        default: [wall, strata]
+        description: "unbiased variance reduction of the DSMC cases (`run_dsmc(variance_reduction=...)`, docs/dsmc.md): `wall` tallies each Maxwell-wall hit with the kernel's expected re-emission (Rao-Blackwellised), `strata` runs a small pilot and gives the species x face-cell x speed-band strata Neyman-optimal particle counts; [] = the plain estimator (numbers bit-identical to the study before variance reduction); the CLL cases always use the plain estimator"
       field_particles:
         type: integer
         minimum: 1000
