@@ -9,7 +9,7 @@ from vleo.dsmc.bvh import build_bvh, closest_hit
 
 
 @njit  # not cached: it inlines package kernels, and numba would not notice their changes
-def _cast(o, d, skip, nodes, first, count, tris, stack_size):
+def _cast(o, d, skip, nodes, first, count, tris, order, stack_size):
     n = o.shape[0]
     t = np.empty(n)
     tri = np.empty(n, np.int64)
@@ -17,12 +17,12 @@ def _cast(o, d, skip, nodes, first, count, tris, stack_size):
     stack_t = np.empty(stack_size)
     for i in range(n):
         t[i], tri[i] = closest_hit(o[i, 0], o[i, 1], o[i, 2], d[i, 0], d[i, 1], d[i, 2], np.inf, skip,
-                                   nodes, first, count, tris, stack, stack_t)
+                                   nodes, first, count, tris, order, stack, stack_t)
     return t, tri
 
 
 def cast(bvh, o, d, skip=-1):
-    return _cast(o, d, skip, bvh.nodes, bvh.first, bvh.count, bvh.tris, bvh.stack_size)
+    return _cast(o, d, skip, bvh.nodes, bvh.first, bvh.count, bvh.tris, bvh.tri_index, bvh.stack_size)
 
 
 def brute_force(mesh, o, d):
@@ -96,3 +96,70 @@ def test_deep_tree_builds_and_traverses():
     d = np.array([[-1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]])
     _, tri = cast(bvh, o, d)
     assert list(bvh.tri_index[tri]) == [n - 1, n - 2]
+
+
+def _trees(mesh):
+    """The same mesh under differently shaped trees: leaves of 1, 4 (split always), the default SAH
+    termination, and one leaf holding every triangle (an exhaustive search with the same triangle test)."""
+    v, f, n = mesh.vertices, mesh.faces, len(mesh.faces)
+    return [build_bvh(v, f, leaf_size=1, max_leaf=1), build_bvh(v, f, leaf_size=4, max_leaf=4), build_bvh(v, f),
+            build_bvh(v, f, leaf_size=n, max_leaf=n)]
+
+
+def _faces(bvh, tri):
+    return np.where(tri >= 0, bvh.tri_index[np.maximum(tri, 0)], -1)
+
+
+def test_first_hit_is_the_same_for_every_tree_shape():
+    """Random rays on two spheres: every tree gives bit for bit the exhaustive search's (t, face), and the
+    hits agree with an independent Moller-Trumbore brute force."""
+    rng = np.random.default_rng(2)
+    mesh = trimesh.creation.icosphere(subdivisions=2, radius=1.0)
+    mesh = trimesh.util.concatenate([mesh, mesh.copy().apply_translation([2.5, 0.3, 0.0])])
+    o = rng.uniform(-3, 5, (2000, 3))
+    d = rng.normal(size=(2000, 3))
+    d /= np.linalg.norm(d, axis=1)[:, None]
+    results = []
+    for bvh in _trees(mesh):
+        t, tri = cast(bvh, o, d)
+        results.append((t, _faces(bvh, tri)))
+    for t, face in results[:-1]:
+        assert np.array_equal(t, results[-1][0]) and np.array_equal(face, results[-1][1])
+    ref = brute_force(mesh, o, d)
+    hit = np.isfinite(ref)
+    assert np.array_equal(results[-1][1] >= 0, hit)
+    assert np.allclose(results[-1][0][hit], ref[hit], rtol=1e-10, atol=1e-12)
+
+
+def test_ties_go_to_the_smallest_face_number_whatever_the_tree():
+    """A flat grid of triangles at z = 0 on integer vertices, rays straight down through its vertices and
+    edge midpoints: several triangles are hit at exactly the same t. The hit is the smallest face number
+    among them for every tree shape; with the face order reversed (`order` = -face) the same rays find
+    another triangle at the same t, so the ties are real."""
+    k = 6
+    xs, ys = np.meshgrid(np.arange(k + 1.0), np.arange(k + 1.0), indexing="ij")
+    v = np.stack([xs.ravel(), ys.ravel(), np.zeros(xs.size)], 1)
+    idx = np.arange(v.shape[0]).reshape(k + 1, k + 1)
+    f = []
+    for i in range(k):
+        for j in range(k):
+            a, b, c, e = idx[i, j], idx[i + 1, j], idx[i + 1, j + 1], idx[i, j + 1]
+            f += [[a, b, c], [a, c, e]]
+    rng = np.random.default_rng(3)
+    f = np.array(f)[rng.permutation(2 * k * k)]  # face numbers unrelated to position
+    mesh = trimesh.Trimesh(v, f, process=False)
+    pts = np.array([[i, j] for i in range(1, k) for j in range(1, k)], float)
+    pts = np.vstack([pts, pts + [0.5, 0.0], pts + [0.0, 0.5], pts + [0.5, 0.5]])
+    o = np.column_stack([pts, np.full(len(pts), 2.0)])
+    d = np.tile([0.0, 0.0, -1.0], (len(pts), 1))
+    first = None
+    for bvh in _trees(mesh):
+        t, tri = cast(bvh, o, d)
+        face = _faces(bvh, tri)
+        t_rev, tri_rev = _cast(o, d, -1, bvh.nodes, bvh.first, bvh.count, bvh.tris, -bvh.tri_index, bvh.stack_size)
+        face_rev = _faces(bvh, tri_rev)
+        assert (face >= 0).all() and np.array_equal(t, t_rev)
+        assert (face <= face_rev).all() and (face < face_rev).sum() >= len(pts) // 2
+        if first is None:
+            first = (t, face)
+        assert np.array_equal(t, first[0]) and np.array_equal(face, first[1])

@@ -10,7 +10,11 @@ from numba import njit
 
 from vleo.dsmc.records import BvhArrays
 
-LEAF_SIZE = 4  # triangles per leaf: the split continues while a node holds more
+LEAF_SIZE = 4  # a node with more triangles than this is split if the SAH says a split pays ...
+MAX_LEAF = 12  # ... and always above this many
+# SAH cost of visiting an inner node (two box tests) in units of one triangle test; a node becomes a leaf
+# when testing its m triangles costs no more than TRAVERSAL_COST + the best split's expected tests
+TRAVERSAL_COST = 2.0
 _NBINS = 16  # SAH bins per axis
 # traversal scratch per thread: node ids and entry distances. A closest-hit query keeps at most one
 # deferred sibling per level, so a tree of depth d needs d - 1 entries; kernels take
@@ -49,7 +53,7 @@ class Bvh:
 
     def arrays(self) -> BvhArrays:
         """The tree as the tracing kernel's record."""
-        return BvhArrays(self.nodes, self.first, self.count, self.tris, self.normal, self.stack_size)
+        return BvhArrays(self.nodes, self.first, self.count, self.tris, self.normal, self.tri_index, self.stack_size)
 
 
 @njit(cache=True)
@@ -61,7 +65,7 @@ def _area(lo, hi):
 
 
 @njit(cache=True)
-def _build(tmin, tmax, cent, leaf_size):
+def _build(tmin, tmax, cent, leaf_size, max_leaf, trav_cost):
     n = tmin.shape[0]
     idx = np.arange(n)
     max_nodes = 2 * n + 1
@@ -149,6 +153,12 @@ def _build(tmin, tmax, cent, leaf_size):
                 cost = _area(lo_acc, hi_acc) * cnt + right_area[b + 1] * right_n[b + 1]
                 if cost < best_cost:
                     best_cost, best_axis, best_split = cost, axis, b + 1
+        # SAH termination: a leaf when its tests cost no more than traversing the best split
+        if best_axis >= 0 and m <= max_leaf:
+            a_node = _area(bmin[node], bmax[node])
+            if m * a_node <= trav_cost * a_node + best_cost:
+                first[node], count[node] = lo, m
+                continue
         mid = lo
         if best_axis >= 0:
             extent = cmax[best_axis] - cmin[best_axis]
@@ -188,14 +198,16 @@ def _doubled(a):
     return out
 
 
-def build_bvh(vertices, faces, leaf_size: int = LEAF_SIZE) -> Bvh:
-    """SAH BVH over triangles `faces` (int, (T, 3)) of `vertices` ((V, 3), metres)."""
+def build_bvh(vertices, faces, leaf_size: int = LEAF_SIZE, max_leaf: int = MAX_LEAF,
+              traversal_cost: float = TRAVERSAL_COST) -> Bvh:
+    """SAH BVH over triangles `faces` (int, (T, 3)) of `vertices` ((V, 3), metres): nodes of more than
+    `leaf_size` triangles split where the binned SAH says it pays, nodes of more than `max_leaf` always."""
     vertices = np.ascontiguousarray(vertices, dtype=np.float64)
     faces = np.ascontiguousarray(faces, dtype=np.int64)
     tri = vertices[faces]
     tmin, tmax = tri.min(axis=1), tri.max(axis=1)
     cent = tri.mean(axis=1)
-    bmin, bmax, first, count, order, levels = _build(tmin, tmax, cent, leaf_size)
+    bmin, bmax, first, count, order, levels = _build(tmin, tmax, cent, leaf_size, max(leaf_size, max_leaf), float(traversal_cost))
     tri = tri[order]
     cross = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
     norm = np.linalg.norm(cross, axis=1)
@@ -246,9 +258,11 @@ def _pick(k, x, y, z):
 # error_model="numpy": divisions skip Python's zero check (no divisor here can be zero: det == 0 is
 # rejected before dividing, and the dominant component of a unit direction is >= 1/sqrt(3))
 @njit(cache=True, error_model="numpy")
-def closest_hit(ox, oy, oz, dx, dy, dz, tmax, skip, nodes, first, count, tris, stack, stack_t):
+def closest_hit(ox, oy, oz, dx, dy, dz, tmax, skip, nodes, first, count, tris, order, stack, stack_t):
     """Nearest triangle hit by the ray o + t d, 0 < t < tmax, ignoring triangle `skip` (the one the ray
     leaves from). Watertight: a ray through a shared edge or vertex hits at least one of its triangles.
+    Ties (triangles at exactly the same t, e.g. a ray through a shared edge) go to the smallest mesh face
+    number `order[tri]`, so the answer depends neither on the tree's shape nor on the order it is walked.
     nodes: (M, 6) boxes (lo xyz, hi xyz); tris: (T, 9) vertices in BVH order; stack, stack_t: scratch
     (node ids and their entry distances). Returns (t, triangle in BVH order or -1)."""
     ix, iy, iz = _safe_inv(dx), _safe_inv(dy), _safe_inv(dz)
@@ -299,7 +313,7 @@ def closest_hit(ox, oy, oz, dx, dy, dz, tmax, skip, nodes, first, count, tris, s
                 if det == 0.0:
                     continue
                 t = (u * a_z + v * b_z + w * c_z) * sz / det
-                if t > 0.0 and t < best_t:
+                if t > 0.0 and (t < best_t or (t == best_t and best >= 0 and order[tri] < order[best])):
                     best_t, best = t, tri
         else:
             left = first[node]
@@ -319,7 +333,7 @@ def closest_hit(ox, oy, oz, dx, dy, dz, tmax, skip, nodes, first, count, tris, s
             if tr < np.inf:
                 node = right
                 continue
-        # pop until a node that can still hold a nearer hit
+        # pop until a node that can still hold a nearer (or, for the tie rule, an equally near) hit
         while True:
             if sp == 0:
                 return best_t, best
