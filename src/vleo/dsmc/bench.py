@@ -83,10 +83,21 @@ def bench_mesh(name, mesh, n_particles: int, threads: int, surface: Surface, rep
     atm = Atmosphere.paper_350km()
     bvh = build_bvh(mesh.vertices, mesh.faces)
     run_dsmc(mesh, atm, surface, 10_000, seed=0, threads=threads, bvh=bvh)  # warm-up (loads/compiles kernels)
+    # process CPU seconds of a run's set-up and reduction (a 1e4-particle run), subtracted from the CPU
+    # seconds of the timed runs: a measure of the tracing work that other jobs on the machine disturb less
+    # than wall time does (with 1 thread; with more it is the work summed over the threads)
+    setup_cpu = np.inf
+    for _ in range(repeats):
+        c0 = time.process_time()
+        run_dsmc(mesh, atm, surface, 10_000, seed=0, threads=threads, bvh=bvh, convex_shortcut=convex_shortcut)
+        setup_cpu = min(setup_cpu, time.process_time() - c0)
     best = None
+    dsmc_cpu = np.inf
     for r in range(repeats):
+        c0 = time.process_time()
         res = run_dsmc(mesh, atm, surface, n_particles, seed=r, threads=threads, bvh=bvh,
                        convex_shortcut=convex_shortcut)
+        dsmc_cpu = min(dsmc_cpu, time.process_time() - c0 - setup_cpu)
         if best is None or res.trace_s < best.trace_s:
             best = res
     # the rays the physics needs: each particle's first flight and one flight after every reflection
@@ -111,17 +122,18 @@ def bench_mesh(name, mesh, n_particles: int, threads: int, surface: Surface, rep
 
         caster = RayMeshIntersector(mesh)
         caster.intersects_first(o[:1000], d[:1000])  # builds the scene
-        embree_s = np.inf
+        embree_s = embree_cpu = np.inf
         for _ in range(repeats):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             embree_hit = caster.intersects_first(o, d)
             embree_s = min(embree_s, time.perf_counter() - t0)
+            embree_cpu = min(embree_cpu, time.process_time() - c0)
     except ImportError:
         pass
     out = {
         "mesh": name, "triangles": len(mesh.faces), "bvh_nodes": bvh.n_nodes, "bvh_depth": bvh.depth(),
         "threads": threads, "particles": best.n_particles, "rays": int(rays),
-        "dsmc_s": best.trace_s, "dsmc_particles_per_s": best.n_particles / best.trace_s,
+        "dsmc_s": best.trace_s, "dsmc_cpu_s": dsmc_cpu, "dsmc_particles_per_s": best.n_particles / best.trace_s,
         "dsmc_rays_per_s": rays / best.trace_s, "rays_cast": best.hits["rays_cast"],
         "convex_shortcut": best.convex_shortcut,
         "bvh_cast_s": own_s, "bvh_rays_per_s": rays / own_s,
@@ -131,7 +143,8 @@ def bench_mesh(name, mesh, n_particles: int, threads: int, surface: Surface, rep
     if embree_s is not None:
         out |= {"embree_s": embree_s, "embree_rays_per_s": rays / embree_s,
                 "embree_threads": "1 (embreex casts serially)",
-                "dsmc_over_embree": best.trace_s / embree_s,
+                "dsmc_over_embree": best.trace_s / embree_s, "embree_cpu_s": embree_cpu,
+                "dsmc_cpu_over_embree_cpu": dsmc_cpu / embree_cpu,
                 "hit_agreement_with_embree": float((embree_hit >= 0).mean() and ((embree_hit >= 0) == (own_hit >= 0)).mean())}
     return out
 
@@ -158,7 +171,8 @@ def markdown(rows: list[dict]) -> str:
     cols = [("mesh", "{}"), ("triangles", "{}"), ("threads", "{}"), ("particles", "{:.3g}"), ("rays", "{:.3g}"),
             ("rays_cast", "{:.3g}"),
             ("dsmc_s", "{:.3f}"), ("dsmc_particles_per_s", "{:.3g}"), ("dsmc_rays_per_s", "{:.3g}"),
-            ("bvh_rays_per_s", "{:.3g}"), ("embree_rays_per_s", "{:.3g}"), ("dsmc_over_embree", "{:.2f}")]
+            ("bvh_rays_per_s", "{:.3g}"), ("embree_rays_per_s", "{:.3g}"), ("dsmc_over_embree", "{:.2f}"),
+            ("dsmc_cpu_s", "{:.3f}"), ("embree_cpu_s", "{:.3f}"), ("dsmc_cpu_over_embree_cpu", "{:.2f}")]
     head = "| " + " | ".join(c for c, _ in cols) + " |"
     sep = "|" + "---|" * len(cols)
     body = ["| " + " | ".join(f.format(r[c]) if c in r else "-" for c, f in cols) + " |" for r in rows]
