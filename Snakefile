@@ -42,6 +42,8 @@ include: "workflow/rules/stability.smk"
 include: "workflow/rules/appendages_functions.smk"
 include: "workflow/rules/appendages.smk"
 include: "workflow/rules/decay.smk"
+include: "workflow/rules/freeform_functions.smk"
+include: "workflow/rules/freeform.smk"
 
 
 report: "workflow/report/workflow.rst"
@@ -63,6 +65,9 @@ localrules:
     cll_ranking,
     app_tables,
     app_figures,
+    freeform_table,
+    freeform_views,
+    freeform_resolution,
 
 
 rule all:
@@ -82,3 +87,4 @@ rule all:
         rules.stability_table.output,
         app_targets(),
         DECAY_TARGETS,
+        freeform_targets(),

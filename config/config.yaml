@@ -112,3 +112,19 @@ appendages:                      # beyond the paper: solar-array wings, fins and
   margin_aoa_deg: 2.0
   field: ["two-wing:0:0.95", "two-wing:60:0.00"]
   species: {config: two-wing, cant_deg: 0, surface: 0.95, species: [O, N2, He, H]}
+freeform:                        # beyond the paper: free-form convex 3D bodies (issue 14, docs/freeform.md)
+  enabled: true
+  surfaces: [0.95, 0.80, 0.65, 0.20, 0.00]
+  tails: [0]                     # % of L at tail_angle_deg; 0: no imposed tail
+  tail_angle_deg: 8.0
+  symmetry: quad                 # axisymmetric | quad | mirror | none
+  n_polar: 12
+  n_azimuth: 16
+  payload: null                  # or {box: [lx, ly, lz]} / {cylinder: [length, radius]}, m
+  chi_max_deg: 0.0
+  sideslip_max_deg: 0.0
+  n_attitudes: 1
+  starts: 4
+  seed: 1
+  resolutions: [[6, 8], [12, 16], [18, 24]]
+  resolution_surfaces: [0.95, 0.20]

@@ -57,3 +57,10 @@ appendages:                      # one configuration, two cants, two surfaces, a
   seeds: 4
   field: ["two-wing:0:0.95"]
   species: {config: two-wing, cant_deg: 0, surface: 0.95, species: [O, He, H]}
+freeform:                        # one design per kind of surface, coarse polytope, one start
+  surfaces: [0.95, 0.00]
+  n_polar: 6
+  n_azimuth: 8
+  starts: 1
+  resolutions: [[4, 8], [6, 8]]
+  resolution_surfaces: [0.95]

@@ -253,9 +253,10 @@ def _leaves(node, path=()):
         yield path, node
 
 
-# lists that may legitimately be empty: no ring bodies, no beyond-the-paper designs, no DSMC stability checks
+# lists that may legitimately be empty: no ring bodies, no beyond-the-paper designs, no DSMC stability checks,
+# no free-form resolution study
 EMPTY_ALLOWED = {("grid", "rings"), ("grid", "ring_surfaces"), ("better_designs", "objectives"),
-                 ("stability", "dsmc_bodies"), ("appendages", "fly")}
+                 ("stability", "dsmc_bodies"), ("appendages", "fly"), ("freeform", "resolution_surfaces")}
 
 
 def _bad_values(rng, value, path):

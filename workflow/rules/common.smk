@@ -1,5 +1,6 @@
 # Shared helpers: the case grid (from vleo.study.grid), the objective wildcard and wildcard constraints.
 from vleo.study.grid import USER_BODY_RE, PAPER_OBJECTIVE, fmt_aoa, fmt_surface, objective_suffix, study_cases
+from vleo.study.grid import FREEFORM_BODY_RE
 
 RESULTS = "results"
 CASES = study_cases(config["grid"], config["better_designs"], config["custom_bodies"])
@@ -21,7 +22,7 @@ def objective_name(wildcards):
 
 
 wildcard_constraints:
-    body=rf"reference|ring[123]|opt-[abc]-t(0|25|50|75)-s[01]\.\d\d{OBJECTIVE_RE}|{USER_BODY_RE}",
+    body=rf"reference|ring[123]|opt-[abc]-t(0|25|50|75)-s[01]\.\d\d{OBJECTIVE_RE}|{USER_BODY_RE}|{FREEFORM_BODY_RE}",
     shape=r"[abc]",
     tail=r"0|25|50|75",
     design=r"[01]\.\d\d",

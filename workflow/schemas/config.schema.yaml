@@ -606,3 +606,104 @@ properties:
           surface: {$ref: "#/$defs/unit_interval"}
           species: {type: array, items: {type: string, enum: [O, N2, He, N, O2, H, Ar]}, minItems: 1}
         description: "the panel-vs-DSMC comparison per species (free stream of that species alone, `Atmosphere.subset`) on one configuration: `results/tables/appendages_species.{csv,md}`"
+  freeform:
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      enabled:
+        type: boolean
+        default: true
+        description: "beyond the paper (issue 14, docs/freeform.md): optimise free-form convex 3D bodies (`vleo.design.freeform`, exact panel-model drag under the DSMC's own wall) and fly them through the same `dsmc` and `lifetime` rules as every other body (ids `freeform-t{tail}-s{surface}`); table `results/tables/freeform_designs.{csv,md}`"
+      surfaces:
+        type: array
+        items: {$ref: "#/$defs/unit_interval"}
+        default: [0.95, 0.80, 0.65, 0.20, 0.00]
+        description: α_T = g each free-form body is optimised for and flown at (aligned), compared there with the best paper-, body- and piclas-objective designs and the best ring
+      tails:
+        type: array
+        items: {type: integer, enum: [0, 25, 50, 75]}
+        default: [0]
+        description: "tail constraint of the free-form bodies in % of L (the paper's tail at `tail_angle_deg`); 0: no tail constraint, the optimiser is free to taper the body"
+      tail_angle_deg:
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 45
+        default: 8.0
+        description: half-angle of an imposed tail, degrees (the paper's 8°)
+      symmetry:
+        type: string
+        enum: [axisymmetric, quad, mirror, none]
+        default: quad
+        description: "symmetry of the support-function polytope: `axisymmetric` (revolved, like shape (a)), `quad` (mirror in x-y and x-z planes: contains (a), (b), (c) and the reference cylinder), `mirror` (x-y plane only), `none`"
+      n_polar:
+        type: integer
+        minimum: 2
+        maximum: 64
+        default: 12
+        description: face-normal rings in polar angle from the flow axis (resolution along x)
+      n_azimuth:
+        type: integer
+        minimum: 4
+        maximum: 128
+        default: 16
+        description: face normals per ring around the flow axis
+      payload:
+        description: "optional payload envelope that must fit inside every free-form body, centred on the flow axis: `null` (none), `{box: [lx, ly, lz]}` or `{cylinder: [length, radius]}`, metres (lx, length along the flow); an envelope that cannot fit in a convex body of `body.length_m` and `body.volume_m3` stops Snakemake before any job"
+        default: null
+        oneOf:
+          - type: "null"
+          - type: object
+            additionalProperties: false
+            required: [box]
+            properties:
+              box: {type: array, items: {$ref: "#/$defs/positive"}, minItems: 3, maxItems: 3}
+          - type: object
+            additionalProperties: false
+            required: [cylinder]
+            properties:
+              cylinder: {type: array, items: {$ref: "#/$defs/positive"}, minItems: 2, maxItems: 2}
+      chi_max_deg:
+        type: number
+        minimum: 0
+        maximum: 30
+        default: 0.0
+        description: "robust design: the objective is the mean drag over angles of attack χ ∈ [0, chi_max_deg] (0: aligned flight only)"
+      sideslip_max_deg:
+        type: number
+        minimum: 0
+        maximum: 30
+        default: 0.0
+        description: robust design, sideslip β ∈ [0, sideslip_max_deg] in the same mean
+      n_attitudes:
+        type: integer
+        minimum: 1
+        maximum: 64
+        default: 1
+        description: attitudes of that mean per angle range (1 with both ranges 0)
+      starts:
+        type: integer
+        minimum: 1
+        maximum: 64
+        default: 4
+        description: multi-start of each optimisation (the first start is the reference cylinder's support values, the others seeded random convex bodies); the best is kept
+      seed:
+        type: integer
+        minimum: 0
+        maximum: 4294967295
+        default: 1
+        description: seed of the random starts
+      resolutions:
+        type: array
+        items:
+          type: array
+          items: {type: integer, minimum: 2, maximum: 128}
+          minItems: 2
+          maxItems: 2
+        default: [[6, 8], [12, 16], [18, 24]]
+        description: "resolution study, `[n_polar, n_azimuth]` per level: the optimum at each level and surface of `resolution_surfaces` (panel model only, no DSMC), `results/tables/freeform_resolution.{csv,md}`"
+      resolution_surfaces:
+        type: array
+        items: {$ref: "#/$defs/unit_interval"}
+        default: [0.95, 0.20]
+        description: surfaces of the resolution and multi-start study (empty for none)

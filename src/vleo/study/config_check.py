@@ -82,6 +82,7 @@ def check_config(config: dict) -> list[str]:
                       "of the DSMC moment checks (or empty dsmc_bodies)")
     errors += _appendage_errors(config.get("appendages"), config.get("dsmc", {}).get("batches", 32),
                                  config.get("body", {}).get("length_m", 0.5))
+    errors += _freeform_errors(config.get("freeform"), config.get("body", {}))
     cll = config.get("cll", {})
     for key in ("surfaces", "shapes", "tails"):
         if key in cll and len(cll[key]) == 0:
@@ -194,4 +195,65 @@ def _appendage_errors(app: dict | None, batches: int, length_m: float) -> list[s
     if app.get("fly") and app.get("particles", n_min) // max(int(app.get("seeds", 1)), 1) < n_min:
         errors.append(f"appendages.particles / appendages.seeds = {app['particles'] // app['seeds']} is below "
                       f"{n_min} (7 species x 6 injection faces x dsmc.batches): the per-part runs cannot start")
+    return errors
+
+
+def payload_fit_errors(payload: dict | None, length_m: float, volume_m3: float, key: str = "freeform.payload") -> list[str]:
+    """Why a payload envelope cannot fit in any convex body of length L and volume V (empty if it may).
+
+    A convex body of x-extent L holding a box (or cylinder) of length l and cross-section area A contains the
+    envelope and, beyond it, a point at each end of its extent: its volume is at least A l + A (L − l) / 3 (the
+    envelope plus the pyramid or cone from its end face to that point), so A (l + (L − l) / 3) ≤ V is necessary."""
+    if not payload:
+        return []
+    kind, dims = next(iter(payload.items()))
+    dims = [float(d) for d in dims]
+    if any(not math.isfinite(d) or d <= 0 for d in dims):
+        return [f"{key}.{kind} = {dims} must be positive sizes in metres"]
+    length, area = (dims[0], dims[1] * dims[2]) if kind == "box" else (dims[0], math.pi * dims[1] ** 2)
+    if length > length_m:
+        return [f"{key}.{kind} = {dims}: length {length:g} m is longer than body.length_m = {length_m:g} m"]
+    need = area * (length + (length_m - length) / 3.0)
+    if need > volume_m3:
+        return [f"{key}.{kind} = {dims} does not fit: a convex body of length {length_m:g} m around it holds at "
+                f"least {need:.4g} m^3, more than body.volume_m3 = {volume_m3:g} m^3"]
+    return []
+
+
+def _freeform_errors(ff: dict | None, body: dict) -> list[str]:
+    """The `freeform` block: surfaces the file names can carry, lists not empty, a payload that can fit, and
+    the library's own checks of each design's spec (vleo.design.freeform.FreeformSpec.from_config)."""
+    if not ff or not ff.get("enabled", True):
+        return []
+    errors = []
+    for key in ("surfaces", "tails", "resolutions"):
+        if key in ff and len(ff[key]) == 0:
+            errors.append(f"freeform.{key} is empty: list at least one value (or set freeform.enabled: false)")
+    for key in ("surfaces", "resolution_surfaces"):
+        vals = ff.get(key, [])
+        for i, v in enumerate(vals):
+            if not _surface_ok(v):
+                errors.append(f"freeform.{key}[{i}] = {_fmt(v)} has more than two decimals: use a multiple of "
+                              "0.01 (file names carry two decimals)")
+        if len({f"{float(v):.2f}" for v in vals}) != len(vals):
+            errors.append(f"freeform.{key} lists a value twice: {vals}")
+    length_m, volume_m3 = float(body.get("length_m", 0.5)), float(body.get("volume_m3", 4e-3))
+    errors += payload_fit_errors(ff.get("payload"), length_m, volume_m3)
+    if errors or not ff.get("surfaces"):
+        return errors
+    try:
+        from vleo.design.freeform import FreeformSpec
+    except ImportError:  # the library is not installed: the schema and the checks above are all there is
+        return errors
+    from vleo.study.freeform_study import spec_config
+
+    levels = [None] + [tuple(r) for r in ff.get("resolutions", [])] if ff.get("resolution_surfaces") else [None]
+    for tail in ff.get("tails", []):
+        for res in levels:
+            where = f"tail {tail}" + (f", resolutions {list(res)}" if res else "")
+            try:
+                FreeformSpec.from_config(spec_config(ff, body, tail, res))
+            except (VleoInputError, TypeError, ValueError, KeyError) as exc:
+                errors.append(f"freeform ({where}): {exc}")
+                break
     return errors

@@ -17,7 +17,11 @@ BASELINE = ("reference", 0.95, 0.95, 0.0)  # dlifetime is against the reference 
 PAPER_OBJECTIVE = "paper"
 # user bodies (config custom_bodies, vleo.geometry.user_mesh): `user-{name}`, name lower-case letters, digits, '-'
 USER_BODY_RE = r"user-[a-z0-9]+(-[a-z0-9]+)*"
-BODY_RE = re.compile(rf"^(reference|ring[123]|opt-[abc]-t(0|25|50|75)-s[01]\.\d\d(-[a-z]+)?|{USER_BODY_RE})$")
+# free-form convex bodies (config freeform, vleo.design.freeform): `freeform-t{tail}-s{surface}`, objective `freeform`
+FREEFORM_BODY_RE = r"freeform-t(0|25|50|75)-s[01]\.\d\d"
+FREEFORM_OBJECTIVE = "freeform"
+BODY_RE = re.compile(rf"^(reference|ring[123]|opt-[abc]-t(0|25|50|75)-s[01]\.\d\d(-[a-z]+)?|{USER_BODY_RE}"
+                     rf"|{FREEFORM_BODY_RE})$")
 
 
 def fmt_surface(v: float) -> str:
@@ -37,14 +41,24 @@ def optimised_body(shape: str, tail: int, surface: float, objective: str = PAPER
     return f"opt-{shape}-t{int(tail)}-s{fmt_surface(surface)}{objective_suffix(objective)}"
 
 
+def freeform_body(tail: int, surface: float) -> str:
+    """Body id of the free-form optimum for one tail constraint (% of L, 0: none) and surface."""
+    return f"freeform-t{int(tail)}-s{fmt_surface(surface)}"
+
+
 def parse_body(body: str) -> dict:
-    """Split a body id into its kind and parameters (`opt-a-t25-s0.95[-body]`, `ring2`, `reference`).
+    """Split a body id into its kind and parameters (`opt-a-t25-s0.95[-body]`, `ring2`, `reference`,
+    `freeform-t0-s0.95`).
 
     `objective` is the optimiser's objective of an optimised body and '' for the reference and rings."""
     if not BODY_RE.match(body):
         raise ValueError(f"not a body id: {body!r}")
     if body.startswith("user-"):
         return {"body": "user", "shape": "", "tail_pct": "", "ring": "", "design_surface": None, "objective": ""}
+    if body.startswith("freeform-"):
+        _, tail, surf = body.split("-")
+        return {"body": "freeform", "shape": "", "tail_pct": int(tail[1:]), "ring": "",
+                "design_surface": float(surf[1:]), "objective": FREEFORM_OBJECTIVE}
     if body == "reference":
         return {"body": "reference", "shape": "", "tail_pct": 0, "ring": "", "design_surface": None,
                 "objective": ""}
@@ -62,7 +76,7 @@ class Case:
     alpha_t: float
     g: float
     aoa_deg: float
-    group: str  # reference | optimised | ring | aoa | user: selects the particle budget
+    group: str  # reference | optimised | ring | aoa | user (free-form bodies: optimised): the particle budget
 
     @property
     def stem(self) -> str:
@@ -125,3 +139,12 @@ def atmosphere_from_config(atm_cfg: dict) -> Atmosphere:
         return Atmosphere.from_msis(m["altitude_km"], m["date"], m["latitude_deg"], m["longitude_deg"],
                                     m["f107"], m["f107a"], m["ap"])
     return Atmosphere.from_table(atm_cfg["table"])
+
+
+def freeform_cases(freeform: dict | None) -> list[Case]:
+    """The free-form bodies (config key `freeform`), each flown aligned at its design surface with the
+    particle budget of the optimised designs; kept out of `study_cases` so that the study's own tables,
+    panel-model databases and decay runs do not wait for them (the free-form table joins the two)."""
+    if not freeform or not freeform.get("enabled", True):
+        return []
+    return [Case(freeform_body(t, s), s, s, 0.0, "optimised") for s in freeform["surfaces"] for t in freeform["tails"]]

@@ -1,0 +1,99 @@
+# Functions and constants of freeform.smk (kept apart from its rules: snakemake --lint).
+# Free-form convex bodies (config freeform, vleo.design.freeform, docs/freeform.md): optimised per surface and
+# tail constraint, meshed like every body (results/meshes/freeform-t{tail}-s{surface}.{stl,json,png}), flown
+# aligned at their design surface through the same dsmc and lifetime rules and budgets as the optimised designs.
+from vleo.study.freeform_study import spec_config
+from vleo.study.grid import freeform_cases
+
+FREEFORM = config["freeform"]  # checked before any rule by vleo.study.config_check
+FREEFORM_CASES = freeform_cases(FREEFORM)
+FREEFORM_BODIES = list(dict.fromkeys(c.body for c in FREEFORM_CASES))
+FREEFORM_SURFACES = [float(s) for s in FREEFORM["surfaces"]] if FREEFORM_CASES else []
+
+
+def _freeform_parts(wildcards):
+    """(tail %, surface) of a free-form wildcard `t{tail}-s{surface}`."""
+    tail, surf = wildcards.ff.split("-")
+    return int(tail[1:]), float(surf[1:])
+
+
+def freeform_spec(wildcards):
+    """FreeformSpec.from_config input of one design (resolution wildcards: another n_polar, n_azimuth)."""
+    tail, _ = _freeform_parts(wildcards)
+    res = (int(wildcards.np), int(wildcards.na)) if hasattr(wildcards, "np") else None
+    return spec_config(FREEFORM, config["body"], tail, res)
+
+
+def freeform_surface(wildcards):
+    return _freeform_parts(wildcards)[1]
+
+
+def _compared_cases():
+    """The study's aligned cases at the free-form surfaces (candidates of the comparison) and the baseline."""
+    keys = {fmt_surface(s) for s in FREEFORM_SURFACES}
+    return [
+        c
+        for c in CASES
+        if c.aoa_deg == 0
+        and fmt_surface(c.alpha_t) == fmt_surface(c.g)
+        and (fmt_surface(c.alpha_t) in keys or c is CASES[0])
+    ]
+
+
+def freeform_table_cases():
+    """Every case the free-form table reads: the compared cases, then the free-form bodies' own."""
+    return _compared_cases() + FREEFORM_CASES
+
+
+def _case_files(kind):
+    def files(wildcards):
+        out = []
+        for c in freeform_table_cases():
+            out.append(
+                {
+                    "records": f"{RESULTS}/lifetime/{c.body}/{c.stem}.json",
+                    "dsmc": f"{RESULTS}/dsmc/{c.body}/{c.stem}.json",
+                    "meshes": f"{RESULTS}/meshes/{c.body}.stl",
+                }[kind]
+            )
+        return out
+
+    return files
+
+
+freeform_records = _case_files("records")
+freeform_dsmc = _case_files("dsmc")
+freeform_meshes = _case_files("meshes")
+
+
+def freeform_designs(wildcards=None):
+    return [f"{RESULTS}/freeform/{b}.json" for b in FREEFORM_BODIES]
+
+
+def freeform_stls(wildcards=None):
+    return [f"{RESULTS}/meshes/{b}.stl" for b in FREEFORM_BODIES]
+
+
+def freeform_resolution_runs(wildcards=None):
+    """One optimisation per (surface of resolution_surfaces, tail, level of resolutions)."""
+    return [
+        f"{RESULTS}/freeform/resolution/t{t}-s{fmt_surface(s)}_p{r[0]}_a{r[1]}.json"
+        for s in FREEFORM["resolution_surfaces"]
+        for t in FREEFORM["tails"]
+        for r in FREEFORM["resolutions"]
+    ]
+
+
+def freeform_targets():
+    """The free-form table, the three-view figure, the resolution table (nothing when disabled)."""
+    if not FREEFORM_CASES:
+        return []
+    out = [
+        f"{RESULTS}/tables/freeform_designs.csv",
+        f"{RESULTS}/tables/freeform_designs.md",
+        f"{RESULTS}/tables/freeform_designs.html",
+        f"{RESULTS}/figures/freeform_views.png",
+    ]
+    if FREEFORM["resolution_surfaces"]:
+        out += [f"{RESULTS}/tables/freeform_resolution.{ext}" for ext in ("csv", "md", "html")]
+    return out

@@ -1,0 +1,38 @@
+"""Adapter: lifetime records of the free-form bodies and of the compared cases -> freeform_designs table."""
+
+from vleo.io import read_json
+from vleo.physics.atmosphere import Atmosphere
+from vleo.study.adapter import setup
+from vleo.study.aero_compare import aero_vs_dsmc_table
+from vleo.study.aggregate import all_cases_table
+from vleo.study.freeform_table import freeform_designs_table, select_cases, summary_lines
+from vleo.study.tables import write_table
+
+log = setup(snakemake)
+inp, p, out = snakemake.input, snakemake.params, snakemake.output
+df = all_cases_table([read_json(f) for f in inp.records])  # Δt_L exactly as in all_cases.csv
+paths = {r: (d, m) for r, d, m in zip(inp.records, inp.dsmc, inp.meshes)}
+by_case = {read_json(r)["case"]: dm for r, dm in paths.items()}
+picked = select_cases(df, p.surfaces)
+cases = []
+for _, _, r in picked:
+    dsmc, mesh = by_case[r.case]
+    cases.append((r.case, r.body_id, mesh, float(r.a_ref_m2), read_json(dsmc)))
+atm = Atmosphere.from_table(read_json(inp.atmosphere))
+panel = aero_vs_dsmc_table(cases, atm, p.wall_temperature_K) if cases else None
+drag = {} if panel is None else dict(zip(panel["case"], panel["drag_panel_N"]))
+table = freeform_designs_table(df, p.surfaces, drag)
+lines = summary_lines(table)
+write_table(
+    table,
+    out.csv,
+    out.md,
+    "Free-form convex optimum beside the best design of every other kind, per surface",
+    "DSMC of every body with the study's target-error budget; Δt_L against the reference at α_T = g = 0.95, "
+    "± one standard error (the same records and formula as all_cases.csv). freeform_gain_pp: free-form Δt_L "
+    "minus this row's (on the free-form row: minus the best other design at that surface), with its error bar; "
+    "verdict at 1σ. drag_panel_N: exact panel model (vleo aero, the DSMC's wall kernel; exact on convex bodies). "
+    + " ".join(lines),
+    html_path=out.html,
+)
+log.info("%d rows. %s", len(table), " ".join(lines))

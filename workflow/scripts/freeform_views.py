@@ -1,0 +1,16 @@
+"""Adapter: the free-form optima's meshes -> one figure, front / side / top view of each."""
+
+from vleo.dsmc import load_mesh
+from vleo.geometry.meshinfo import sidecar_path
+from vleo.io import read_json
+from vleo.plots.freeform import render_views
+from vleo.study.adapter import setup
+
+log = setup(snakemake)
+meshes, notes = {}, {}
+for body, stl in zip(snakemake.params.bodies, snakemake.input.stls):
+    meshes[body] = load_mesh(stl)
+    facts = read_json(sidecar_path(stl))
+    notes[body] = f"V {facts['volume_m3'] * 1e3:.3f} dm³, A_ref {facts['a_ref_m2'] * 1e4:.1f} cm²"
+render_views(meshes, snakemake.output.png, notes)
+log.info("%s: %d bodies", snakemake.output.png, len(meshes))
