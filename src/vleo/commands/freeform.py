@@ -1,0 +1,104 @@
+"""`vleo freeform --alpha-t A --g G -o design.json [--mesh out.stl]`: free-form convex body of least
+panel-model drag (vleo.design.freeform, docs/freeform.md)."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from vleo import paper
+from vleo import preflight as pf
+from vleo.errors import VleoInputError
+
+MESH_SUFFIXES = (".stl", ".obj", ".ply")
+
+
+def add_parser(sub):
+    p = sub.add_parser("freeform", help="3D free-form convex body of least drag (exact panel model, SLSQP)",
+                       description="Convex polytope with fixed normals and free support values, optimised for "
+                                   "the exact panel-model drag of the DSMC's wall at fixed volume and length. "
+                                   "Writes the design JSON (spec, normals, h, metrics) and optionally its mesh.")
+    p.add_argument("--alpha-t", type=float, required=True, help="energy accommodation alpha_T in [0, 1]")
+    p.add_argument("--g", type=float, required=True, help="diffuse fraction g in [0, 1]")
+    p.add_argument("--wall-temperature", type=float, default=paper.WALL_TEMPERATURE_K, help="K (default 300)")
+    p.add_argument("--atmosphere", default=None, help="JSON atmosphere (as written by `vleo atmosphere --out`)")
+    p.add_argument("--length", type=float, default=paper.LENGTH_M, help="body length limit, m (default 0.5)")
+    p.add_argument("--volume", type=float, default=paper.VOLUME_M3, help="body volume, m^3 (default 4e-3)")
+    p.add_argument("--symmetry", default="mirror", help="axisymmetric, quad, mirror (default) or none")
+    p.add_argument("--n-polar", type=int, default=6, help="polar intervals per hemisphere (default 6: 15 deg)")
+    p.add_argument("--n-azimuth", type=int, default=16, help="normals per ring (default 16)")
+    p.add_argument("--tail", type=float, default=0.0, help="tail share of the length in %% (default 0: free rear)")
+    p.add_argument("--tail-angle", type=float, default=paper.TAIL_ANGLE_DEG, help="deg (default 8)")
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--payload-box", type=float, nargs=3, metavar=("LX", "LY", "LZ"), default=None,
+                   help="a centred box payload that must fit inside, m")
+    g.add_argument("--payload-cylinder", type=float, nargs=2, metavar=("LENGTH", "RADIUS"), default=None,
+                   help="a centred cylinder payload (axis x) that must fit inside, m")
+    p.add_argument("--chi-max", type=float, default=0.0, help="average the drag over chi in [0, CHI_MAX] deg")
+    p.add_argument("--sideslip-max", type=float, default=0.0, help="... and sideslip in [0, SIDESLIP_MAX] deg")
+    p.add_argument("--n-attitudes", type=int, default=5, help="samples per averaged angle (default 5)")
+    p.add_argument("--starts", type=int, default=3, help="multi-start count (default 3)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the random starts")
+    p.add_argument("-o", "--out", required=True, help="design JSON")
+    p.add_argument("--mesh", default=None, help="also write the closed triangle mesh (.stl, .obj or .ply)")
+    p.set_defaults(func=run)
+
+
+def spec_from_args(args):
+    from vleo.design.freeform import FreeformSpec
+
+    payload = None
+    if args.payload_box is not None:
+        payload = {"box": list(args.payload_box)}
+    elif args.payload_cylinder is not None:
+        payload = {"cylinder": list(args.payload_cylinder)}
+    pf.number("--tail", args.tail, 0.0, 100.0, hi_open=True, unit="%")
+    return FreeformSpec(length_m=args.length, volume_m3=args.volume, n_polar=args.n_polar,
+                        n_azimuth=args.n_azimuth, symmetry=args.symmetry, tail_fraction=args.tail / 100.0,
+                        tail_angle_deg=args.tail_angle, payload=payload, chi_max_deg=args.chi_max,
+                        sideslip_max_deg=args.sideslip_max, n_attitudes=args.n_attitudes, starts=args.starts,
+                        seed=args.seed)
+
+
+def run(args) -> int:
+    out = Path(args.out)
+    if out.suffix.lower() != ".json":
+        raise VleoInputError(f"--out must name a .json file, got {args.out!r}")
+    if args.mesh is not None and Path(args.mesh).suffix.lower() not in MESH_SUFFIXES:
+        raise VleoInputError(f"--mesh must name a {', '.join(MESH_SUFFIXES)} file, got {args.mesh!r}")
+    pf.number("--alpha-t", args.alpha_t, 0.0, 1.0)
+    pf.number("--g", args.g, 0.0, 1.0)
+    pf.number("--wall-temperature", args.wall_temperature, 0.0, 1e4, lo_open=True, unit="K")
+    spec = spec_from_args(args)  # every value checked (exit 2 naming it) before any work
+    outputs = pf.OutputSet("freeform", {"--atmosphere": args.atmosphere}, {"--out": out, "--mesh": args.mesh})
+    with outputs:
+        return _run(args, spec, outputs)
+
+
+def _run(args, spec, outputs) -> int:
+    from vleo import __version__
+    from vleo.design.freeform import optimise_freeform
+    from vleo.io import write_json
+    from vleo.physics.atmosphere import Atmosphere
+    from vleo.physics.surface import Surface
+
+    atm = pf.atmosphere_input("--atmosphere", args.atmosphere) if args.atmosphere else Atmosphere.paper_350km()
+    surface = Surface(args.alpha_t, args.g, args.wall_temperature)
+    res = optimise_freeform(spec, atm, surface)
+    d = res.to_json()
+    d["atmosphere"] = atm.as_table()
+    d["vleo_version"] = __version__
+    if args.mesh is not None:
+        mesh = res.mesh()
+        d["mesh"] = {"path": str(args.mesh), "n_triangles": int(len(mesh.faces))}
+        mesh.export(outputs.path("--mesh"))
+    write_json(outputs.path("--out"), d)
+    m = res.metrics()
+    if not res.converged:
+        print("vleo freeform: warning: SLSQP did not report success for the best start (constraints hold)",
+              file=sys.stderr)
+    print(f"freeform {spec.symmetry}, alpha_T {surface.alpha_t:g}, g {surface.g:g}: drag {m['drag_N']:.6g} N "
+          f"({m['drag_vs_cylinder_pct']:+.2f} % vs the cylinder of equal V, L), {m['n_faces']} faces, "
+          f"frontal area {m['frontal_area_m2']:.4g} m^2, length {m['length_m']:.4g} m, {m['wall_s']:.1f} s -> {args.out}"
+          + (f", {args.mesh}" if args.mesh else ""))
+    return 0
