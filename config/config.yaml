@@ -118,13 +118,13 @@ freeform:                        # beyond the paper: free-form convex 3D bodies 
   tails: [0]                     # % of L at tail_angle_deg; 0: no imposed tail
   tail_angle_deg: 8.0
   symmetry: quad                 # axisymmetric | quad | mirror | none
-  n_polar: 12
+  n_polar: 6
   n_azimuth: 16
   payload: null                  # or {box: [lx, ly, lz]} / {cylinder: [length, radius]}, m
   chi_max_deg: 0.0
   sideslip_max_deg: 0.0
   n_attitudes: 1
-  starts: 4
-  seed: 1
-  resolutions: [[6, 8], [12, 16], [18, 24]]
+  starts: 3
+  seed: 0
+  resolutions: [[4, 8], [6, 16], [8, 24]]
   resolution_surfaces: [0.95, 0.20]

@@ -59,8 +59,8 @@ appendages:                      # one configuration, two cants, two surfaces, a
   species: {config: two-wing, cant_deg: 0, surface: 0.95, species: [O, He, H]}
 freeform:                        # one design per kind of surface, coarse polytope, one start
   surfaces: [0.95, 0.00]
-  n_polar: 6
+  n_polar: 4
   n_azimuth: 8
   starts: 1
-  resolutions: [[4, 8], [6, 8]]
+  resolutions: [[3, 8], [4, 8]]
   resolution_surfaces: [0.95]

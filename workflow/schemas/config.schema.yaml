@@ -640,14 +640,14 @@ properties:
         type: integer
         minimum: 2
         maximum: 64
-        default: 12
-        description: face-normal rings in polar angle from the flow axis (resolution along x)
+        default: 6
+        description: "polar intervals per hemisphere: face-normal rings at 90° i / n_polar from the nose axis (resolution along x; with a tail, one tail ring replaces the leeward rings)"
       n_azimuth:
         type: integer
         minimum: 4
         maximum: 128
         default: 16
-        description: face normals per ring around the flow axis
+        description: "face normals per ring around the flow axis (`quad`: a multiple of 4, `mirror`: even)"
       payload:
         description: "optional payload envelope that must fit inside every free-form body, centred on the flow axis: `null` (none), `{box: [lx, ly, lz]}` or `{cylinder: [length, radius]}`, metres (lx, length along the flow); an envelope that cannot fit in a convex body of `body.length_m` and `body.volume_m3` stops Snakemake before any job"
         default: null
@@ -685,13 +685,13 @@ properties:
         type: integer
         minimum: 1
         maximum: 64
-        default: 4
-        description: multi-start of each optimisation (the first start is the reference cylinder's support values, the others seeded random convex bodies); the best is kept
+        default: 3
+        description: "multi-start of each optimisation (the library's start points: the constraint cylinder, a box, then seeded random convex bodies); the best feasible optimum is kept"
       seed:
         type: integer
         minimum: 0
         maximum: 4294967295
-        default: 1
+        default: 0
         description: seed of the random starts
       resolutions:
         type: array
@@ -700,7 +700,7 @@ properties:
           items: {type: integer, minimum: 2, maximum: 128}
           minItems: 2
           maxItems: 2
-        default: [[6, 8], [12, 16], [18, 24]]
+        default: [[4, 8], [6, 16], [8, 24]]
         description: "resolution study, `[n_polar, n_azimuth]` per level: the optimum at each level and surface of `resolution_surfaces` (panel model only, no DSMC), `results/tables/freeform_resolution.{csv,md}`"
       resolution_surfaces:
         type: array

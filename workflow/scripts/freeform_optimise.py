@@ -1,6 +1,5 @@
 """Adapter: one free-form design (config freeform, one surface and tail constraint) -> optimum JSON."""
 
-import json
 import resource
 import time
 
@@ -18,10 +17,17 @@ atm = Atmosphere.from_table(read_json(snakemake.input.atmosphere))
 cpu0, wall0 = resource.getrusage(resource.RUSAGE_SELF).ru_utime, time.perf_counter()
 result = optimise_freeform(spec, atm, surface)
 cpu_s = resource.getrusage(resource.RUSAGE_SELF).ru_utime - cpu0
-text = result.to_json()
-data = json.loads(text) if isinstance(text, str) else dict(text)
-data.setdefault("workflow", {}).update(
-    alpha_t=float(p.surface), g=float(p.surface), cpu_s=cpu_s, wall_s=time.perf_counter() - wall0, spec=p.spec
-)
+data = result.to_json()
+data["workflow"] = {"cpu_s": cpu_s, "wall_s": time.perf_counter() - wall0, "config": p.spec}
 write_json(snakemake.output.json, data)
-log.info("%s: spec %s, %.1f s CPU", snakemake.output.json, p.spec, cpu_s)
+m = data["metrics"]
+log.info(
+    "%s: drag %.6g N (%+.2f %% vs the constraint cylinder), %d faces, converged %s; starts %s; %.1f s CPU",
+    snakemake.output.json,
+    m["drag_N"],
+    m["drag_vs_cylinder_pct"],
+    m["n_faces"],
+    m["converged"],
+    [(r["start"], r["drag_N"]) for r in result.starts],
+    cpu_s,
+)

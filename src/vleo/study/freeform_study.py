@@ -6,7 +6,7 @@ study's config into its `FreeformSpec.from_config` dict and reads its results ba
 
 from __future__ import annotations
 
-from vleo.physics.surface import Surface
+import math
 
 # FreeformSpec.from_config keys taken from the config block as they are (the others are derived below)
 SPEC_KEYS = ("symmetry", "n_polar", "n_azimuth", "tail_angle_deg", "payload", "chi_max_deg", "sideslip_max_deg",
@@ -25,36 +25,22 @@ def spec_config(ff: dict, body: dict, tail_pct: int, resolution: tuple[int, int]
     return cfg
 
 
-def design_surface(alpha_t: float, g: float, wall_temperature_K: float) -> Surface:
-    return Surface(float(alpha_t), float(g), float(wall_temperature_K))
-
-
-def _get(obj, *names, default=float("nan")):
-    """First attribute or key of `obj` among `names` (results are read from the library's JSON dict)."""
-    for n in names:
-        if isinstance(obj, dict) and n in obj:
-            return obj[n]
-        if hasattr(obj, n):
-            return getattr(obj, n)
-    return default
-
-
 def result_row(result: dict, surface: float, tail_pct: int, resolution: tuple[int, int]) -> dict:
-    """One row of the resolution / multi-start table from a result's JSON dict (FreeformResult.to_json)."""
-    starts = _get(result, "start_objectives", "starts_objective", "start_drags_N", default=[]) or []
-    starts = [float(v) for v in starts]
-    best = float(_get(result, "drag_N", "objective_N", "objective"))
-    row = {"alpha_t=g": f"{float(surface):.2f}", "tail_pct": int(tail_pct), "n_polar": int(resolution[0]),
-           "n_azimuth": int(resolution[1]), "n_faces": int(_get(result, "n_faces", default=-1)),
-           "n_params": int(_get(result, "n_params", "n_free", default=-1)),
-           "drag_N": best, "cd": float(_get(result, "cd")), "a_ref_m2": float(_get(result, "a_ref_m2")),
-           "volume_m3": float(_get(result, "volume_m3")), "length_m": float(_get(result, "length_m")),
-           "n_starts": len(starts) or int(_get(result, "n_starts", "starts", default=1)),
-           "starts_within_0.1pct": (sum(1 for v in starts if v <= best * 1.001) if starts else -1),
-           "worst_start_pct": (100.0 * (max(starts) / best - 1.0) if starts else float("nan")),
-           "wall_s": float(_get(result, "wall_s", "seconds")),
-           "cpu_s": float(_get(result, "cpu_s", default=float("nan")))}
-    return row
+    """One row of the resolution / multi-start table from an optimum's JSON (FreeformResult.to_json plus
+    the optimise step's `workflow` block: CPU and wall time)."""
+    m, wf = result["metrics"], result.get("workflow", {})
+    best = float(m["drag_N"])
+    starts = [float(r["drag_N"]) for r in result.get("starts", [])]
+    ok = [v for v in starts if math.isfinite(v)]
+    return {"alpha_t=g": f"{float(surface):.2f}", "tail_pct": int(tail_pct), "n_polar": int(resolution[0]),
+            "n_azimuth": int(resolution[1]), "n_planes": len(result["h"]), "n_faces": int(m["n_faces"]),
+            "drag_N": best, "drag_vs_cylinder_pct": float(m["drag_vs_cylinder_pct"]),
+            "frontal_area_m2": float(m["frontal_area_m2"]), "volume_m3": float(m["volume_m3"]),
+            "length_m": float(m["length_m"]), "converged": bool(m["converged"]), "n_starts": len(starts),
+            "starts_failed": len(starts) - len(ok),
+            "starts_within_0.1pct": sum(1 for v in ok if v <= best * 1.001),
+            "worst_start_pct": 100.0 * (max(ok) / best - 1.0) if ok else float("nan"),
+            "cpu_s": float(wf.get("cpu_s", float("nan"))), "wall_s": float(m["wall_s"])}
 
 
 def resolution_table(rows: list[dict]):
@@ -74,31 +60,27 @@ def resolution_table(rows: list[dict]):
 def load_result(design: dict):
     """FreeformResult of an optimum's JSON dict (the optimise step's file: the library's JSON plus the
     workflow's `workflow` block)."""
-    import json
-
     from vleo.design.freeform import FreeformResult
 
-    data = {k: v for k, v in design.items() if k != "workflow"}
-    return FreeformResult.from_json(json.dumps(data))
+    return FreeformResult.from_json({k: v for k, v in design.items() if k != "workflow"})
 
 
 def freeform_body_mesh(design: dict, length_m: float, volume_m3: float):
     """The optimum's closed convex mesh in the study frame (nose at x = 0, flow along +x: the library's
     polytope translated along x only) and its facts: mesh_info plus the constraint errors against the
     study's L and V and the convex-hull excess volume (0 for a convex body up to rounding)."""
-    import numpy as np
 
-    from vleo.design.freeform import freeform_mesh
     from vleo.geometry.meshinfo import mesh_info
 
     res = load_result(design)
-    mesh = freeform_mesh(np.asarray(res.normals, float), np.asarray(res.h, float))
+    mesh = res.mesh()  # the closed convex triangle mesh of P(h)
     mesh.apply_translation([-float(mesh.bounds[0, 0]), 0.0, 0.0])
-    wf = design.get("workflow", {})
-    spec = wf.get("spec", {})
+    spec = design.get("spec", {})
     info = mesh_info(mesh)
     info.update(body="freeform", shape="", tail_pct=int(round(100 * float(spec.get("tail_fraction", 0.0)))),
-                alpha_t=float(wf.get("alpha_t", np.nan)), g=float(wf.get("g", np.nan)),
+                alpha_t=float(design["alpha_t"]), g=float(design["g"]),
+                converged=bool(design["metrics"]["converged"]),
+                panel_drag_N=float(design["metrics"]["drag_N"]),
                 symmetry=spec.get("symmetry", ""), n_polar=spec.get("n_polar"), n_azimuth=spec.get("n_azimuth"),
                 payload=spec.get("payload"), n_planes=int(len(res.h)),
                 target_volume_m3=float(volume_m3), target_length_m=float(length_m),
