@@ -53,7 +53,7 @@ rule optimise_freeform_resolution:
         surface=freeform_surface,
         wall_temperature_K=config["body"]["wall_temperature_K"],
     script:
-        "../scripts/freeform_optimise.py"
+        "../scripts/freeform_optimise_level.py"
 
 
 rule mesh_freeform:
@@ -151,5 +151,7 @@ rule freeform_resolution:
     benchmark:
         f"{RESULTS}/benchmarks/freeform/resolution.tsv"
     threads: 1
+    params:
+        runs=freeform_resolution_keys(),
     script:
         "../scripts/freeform_resolution.py"

@@ -74,13 +74,20 @@ def freeform_stls(wildcards=None):
     return [f"{RESULTS}/meshes/{b}.stl" for b in FREEFORM_BODIES]
 
 
-def freeform_resolution_runs(wildcards=None):
-    """One optimisation per (surface of resolution_surfaces, tail, level of resolutions)."""
+def freeform_resolution_keys():
+    """(surface, tail %, (n_polar, n_azimuth)) of every run of the resolution study, in input order."""
     return [
-        f"{RESULTS}/freeform/resolution/t{t}-s{fmt_surface(s)}_p{r[0]}_a{r[1]}.json"
+        (float(s), int(t), tuple(r))
         for s in FREEFORM["resolution_surfaces"]
         for t in FREEFORM["tails"]
         for r in FREEFORM["resolutions"]
+    ]
+
+
+def freeform_resolution_runs(wildcards=None):
+    return [
+        f"{RESULTS}/freeform/resolution/t{t}-s{fmt_surface(s)}_p{r[0]}_a{r[1]}.json"
+        for s, t, r in freeform_resolution_keys()
     ]
 
 

@@ -88,3 +88,31 @@ def freeform_body_mesh(design: dict, length_m: float, volume_m3: float):
                 length_rel_error=info["length_m"] / length_m - 1.0,
                 hull_volume_excess=float(mesh.convex_hull.volume / mesh.volume - 1.0))
     return mesh, info
+
+
+def optimise_to_json(spec_cfg: dict, atmosphere_json, surface: float, wall_temperature_K: float, out_json, log=None):
+    """The optimise steps of the workflow: one design (FreeformSpec.from_config input) at alpha_T = g =
+    `surface` in the study's free stream -> the library's JSON plus a `workflow` block (CPU and wall time,
+    the config it came from)."""
+    import resource
+    import time
+
+    from vleo.design.freeform import FreeformSpec, optimise_freeform
+    from vleo.io import read_json, write_json
+    from vleo.physics.atmosphere import Atmosphere
+    from vleo.physics.surface import Surface
+
+    spec = FreeformSpec.from_config(spec_cfg)
+    atm = Atmosphere.from_table(read_json(atmosphere_json))
+    cpu0, wall0 = resource.getrusage(resource.RUSAGE_SELF).ru_utime, time.perf_counter()
+    result = optimise_freeform(spec, atm, Surface(float(surface), float(surface), float(wall_temperature_K)))
+    cpu_s = resource.getrusage(resource.RUSAGE_SELF).ru_utime - cpu0
+    data = result.to_json()
+    data["workflow"] = {"cpu_s": cpu_s, "wall_s": time.perf_counter() - wall0, "config": dict(spec_cfg)}
+    write_json(out_json, data)
+    if log is not None:
+        m = data["metrics"]
+        log.info("%s: drag %.6g N (%+.2f %% vs the constraint cylinder), %d faces, converged %s; starts %s; "
+                 "%.1f s CPU", out_json, m["drag_N"], m["drag_vs_cylinder_pct"], m["n_faces"], m["converged"],
+                 [(r["start"], r["drag_N"]) for r in result.starts], cpu_s)
+    return data

@@ -1,0 +1,102 @@
+"""The free-form part of the workflow on a cut-down config/test.yaml: optimise -> mesh -> the study's dsmc and
+lifetime rules -> freeform_designs table, figure and resolution table; the DSMC is the judge of the panel model
+the optimiser used. Bad freeform config stops `snakemake -n` naming the value, before any job."""
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+# Over config/test.yaml: one paper-objective design and the reference to compare with at 0.95, no rings, no other
+# objectives (the study's full comparison is the same code on more rows); free-form bodies at a diffuse and a
+# fully specular surface, a two-level resolution study.
+SMALL = """\
+grid: {surfaces: [0.95], shapes: [a], tails: [25], rings: [], ring_surfaces: [], aoa_bodies: [reference]}
+better_designs: {objectives: []}
+freeform: {surfaces: [0.95, 0.00], resolutions: [[3, 8], [4, 8]], resolution_surfaces: [0.95]}
+"""
+TARGETS = ["results/tables/freeform_designs.csv", "results/figures/freeform_views.png",
+           "results/tables/freeform_resolution.csv"]
+# The panel model is the DSMC's own wall kernel integrated exactly, and a convex body has no re-hits, so the two
+# drags differ only by the DSMC's noise: |panel - DSMC| < K_SIGMA standard errors (two cases: a false alarm at
+# 4 sigma has probability ~1e-4).
+K_SIGMA = 4.0
+
+
+def _copy_study(work: Path):
+    for item in ("Snakefile", "workflow", "config", "profiles"):
+        src = ROOT / item
+        (shutil.copytree if src.is_dir() else shutil.copy)(src, work / item)
+
+
+@pytest.fixture(scope="module")
+def workdir(tmp_path_factory):
+    work = tmp_path_factory.mktemp("freeform")
+    _copy_study(work)
+    (work / "small.yaml").write_text(SMALL)
+    res = subprocess.run(SNAKEMAKE + TARGETS + ["-j2", "--configfile", "config/test.yaml", "small.yaml"], cwd=work,
+                         capture_output=True, text=True, timeout=900)
+    assert res.returncode == 0, res.stderr[-4000:]
+    return work
+
+
+def test_freeform_table_rows_and_columns(workdir):
+    table = pd.read_csv(workdir / "results/tables/freeform_designs.csv")
+    for col in ("alpha_t", "g", "design", "objective", "dlifetime_pct", "dlifetime_stderr_pct", "cd", "a_ref_m2",
+                "drag_panel_N", "drag_dsmc_N", "panel_minus_dsmc_sigma"):
+        assert col in table.columns, col
+    ff = table[table["objective"] == "freeform"].set_index("design")
+    assert set(ff.index) == {"freeform-t0-s0.95", "freeform-t0-s0.00"}
+    at95 = table[table["alpha_t"] == 0.95]
+    assert set(at95["design"]) == {"freeform-t0-s0.95", "opt-a-t25-s0.95", "reference"}
+    assert (table["dlifetime_stderr_pct"] > 0).all() or (table["design"] == "reference").any()
+    # the free-form rows went through the same lifetime rule: beta = m / (Cd A_ref) as in every record
+    rec = json.loads((workdir / "results/lifetime/freeform-t0-s0.95/at0.95_g0.95_aoa0.json").read_text())
+    assert rec["body"] == "freeform" and rec["objective"] == "freeform"
+    assert rec["beta_kg_m2"] == pytest.approx(rec["mass_kg"] / (rec["cd"] * rec["a_ref_m2"]), rel=1e-12)
+    assert ff.loc["freeform-t0-s0.95", "cd"] == pytest.approx(rec["cd"], rel=1e-12)
+
+
+def test_dsmc_agrees_with_the_panel_model_of_the_optimum(workdir):
+    table = pd.read_csv(workdir / "results/tables/freeform_designs.csv")
+    ff = table[table["objective"] == "freeform"]
+    assert ff["drag_dsmc_stderr_N"].gt(0).all()
+    diff = (ff["drag_panel_N"] - ff["drag_dsmc_N"]).abs()
+    assert (diff < K_SIGMA * ff["drag_dsmc_stderr_N"]).all(), ff[["design", "panel_minus_dsmc_sigma"]].to_string()
+    # and the optimiser's own drag (its JSON) is the panel model of the flown mesh
+    for _, r in ff.iterrows():
+        design = json.loads((workdir / f"results/freeform/{r.design}.json").read_text())
+        assert design["metrics"]["drag_N"] == pytest.approx(r.drag_panel_N, rel=1e-3)
+
+
+def test_freeform_meshes_meet_the_constraints(workdir):
+    for body in ("freeform-t0-s0.95", "freeform-t0-s0.00"):
+        facts = json.loads((workdir / f"results/meshes/{body}.json").read_text())
+        assert facts["watertight"] and facts["genus"] == 0
+        assert abs(facts["volume_rel_error"]) < 1e-3 and facts["length_m"] <= 0.5 * (1 + 1e-6)
+        assert facts["x_min_m"] == pytest.approx(0.0, abs=1e-12)  # the study frame: nose at x = 0
+        assert facts["hull_volume_excess"] < 1e-6  # convex: the panel model is exact
+    res = pd.read_csv(workdir / "results/tables/freeform_resolution.csv")
+    assert list(zip(res["n_polar"], res["n_azimuth"])) == [(3, 8), (4, 8)]
+    assert (workdir / "results/figures/freeform_views.png").stat().st_size > 10_000
+
+
+# (a negative size and a payload longer than L: tests/test_fuzz_inputs.py, tests/test_freeform_table.py)
+@pytest.mark.parametrize("override, needle", [
+    ("freeform: {payload: {box: [0.45, 0.12, 0.12]}}", "freeform.payload.box = [0.45, 0.12, 0.12] does not fit"),
+    ("freeform: {symmetry: hexagonal}", "hexagonal"),
+    ("freeform: {symmetry: quad, n_azimuth: 10}", "n_azimuth a multiple of 4, got 10"),
+])
+def test_bad_freeform_config_stops_before_any_job(tmp_path, override, needle):
+    _copy_study(tmp_path)
+    (tmp_path / "bad.yaml").write_text(override + "\n")
+    res = subprocess.run(SNAKEMAKE + ["-n", "--configfile", "config/test.yaml", "bad.yaml"], cwd=tmp_path,
+                         capture_output=True, text=True, timeout=300)
+    assert res.returncode != 0
+    assert needle in res.stdout + res.stderr, (res.stdout + res.stderr)[-2000:]
+    assert not (tmp_path / "results").exists()

@@ -1,0 +1,8 @@
+"""Adapter: one free-form design at one resolution level of the resolution study -> optimum JSON."""
+
+from vleo.study.adapter import setup
+from vleo.study.freeform_study import optimise_to_json
+
+log = setup(snakemake)
+p = snakemake.params
+optimise_to_json(p.spec, snakemake.input.atmosphere, p.surface, p.wall_temperature_K, snakemake.output.json, log)
