@@ -26,6 +26,11 @@ WALL = Surface(0.95, 0.95)
 FAST = dict(n_polar=3, n_azimuth=8, starts=1)  # small problems: each optimisation takes about a second
 
 
+def optimise(spec, surface=WALL, **kw):
+    """The cylinder start only (the revolved start runs the profile optimiser: tested once, below)."""
+    return optimise_freeform(spec, ATM, surface, revolved_start=kw.pop("revolved_start", False), **kw)
+
+
 def random_body(seed=1, n_polar=4, n_azimuth=12):
     normals, _, _ = normal_set(n_polar, n_azimuth)
     rng = np.random.default_rng(seed)
@@ -132,7 +137,7 @@ def test_wulff_shape_without_length_limit():
     W = polytope(prob.normals, cp)
     lam = (spec.volume_m3 / W.volume_m3) ** (1.0 / 3.0)
     d_wulff = lam * lam * float(c @ W.areas)
-    res = optimise_freeform(spec, ATM, WALL)
+    res = optimise(spec)
     assert -1e-9 < res.drag_N / d_wulff - 1.0 < 1e-6
     P = res.polytope()
     s_opt = np.max(P.vertices @ prob.normals.T, axis=0)
@@ -144,7 +149,7 @@ def test_wulff_shape_without_length_limit():
 @pytest.mark.parametrize("symmetry", ["axisymmetric", "quad"])
 def test_optimum_satisfies_constraints_and_beats_cylinder(symmetry):
     spec = FreeformSpec(symmetry=symmetry, **FAST)
-    res = optimise_freeform(spec, ATM, WALL)
+    res = optimise(spec)
     P = res.polytope()
     assert P.volume_m3 == pytest.approx(spec.volume_m3, rel=1e-7)
     assert np.ptp(P.vertices[:, 0]) <= spec.length_m * (1 + 1e-9)
@@ -154,10 +159,21 @@ def test_optimum_satisfies_constraints_and_beats_cylinder(symmetry):
     assert panel_loads(mesh, ATM, WALL, shading="off").drag_N == pytest.approx(res.drag_N, rel=1e-10)
 
 
+def test_revolved_start_is_never_lost():
+    """The first start is the best revolved design so far (profile optimiser, piclas objective) as a
+    circumscribed polytope: the optimum from it has at most its drag, and meets the constraints."""
+    spec = FreeformSpec(symmetry="axisymmetric", n_polar=3, n_azimuth=8, starts=1)
+    res = optimise(spec, revolved_start=True)
+    (row,) = res.starts
+    assert row["start"] == "revolved-t0"
+    assert res.drag_N <= row["start_drag_N"]
+    assert res.volume_m3 == pytest.approx(spec.volume_m3, rel=1e-7)
+
+
 def test_payload_box_fits_inside_optimum():
     box = [0.3, 0.09, 0.07]
     spec = FreeformSpec(symmetry="mirror", payload={"box": box}, **FAST)
-    res = optimise_freeform(spec, ATM, WALL)
+    res = optimise(spec)
     P = res.polytope()
     xc = 0.5 * (P.vertices[:, 0].min() + P.vertices[:, 0].max())
     corners = np.array([[xc + sx * box[0] / 2, sy * box[1] / 2, sz * box[2] / 2]
@@ -170,7 +186,7 @@ def test_payload_box_fits_inside_optimum():
 def test_tail_is_an_exact_slope_over_the_rear_fraction():
     f, L = 0.25, 0.5
     spec = FreeformSpec(symmetry="axisymmetric", tail_fraction=f, **FAST)
-    res = optimise_freeform(spec, ATM, WALL)
+    res = optimise(spec)
     P = res.polytope()
     prob = build_problem(spec)
     x0, tol = (1 - f) * L, 1e-9
@@ -188,7 +204,7 @@ def test_tail_is_an_exact_slope_over_the_rear_fraction():
 
 
 def test_json_round_trip():
-    res = optimise_freeform(FreeformSpec(symmetry="axisymmetric", **FAST), ATM, WALL)
+    res = optimise(FreeformSpec(symmetry="axisymmetric", **FAST))
     d = json.loads(json.dumps(res.to_json()))
     back = FreeformResult.from_json(d)
     assert np.array_equal(back.h, res.h) and np.array_equal(back.normals, res.normals)

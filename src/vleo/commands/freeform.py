@@ -39,6 +39,8 @@ def add_parser(sub):
     p.add_argument("--n-attitudes", type=int, default=5, help="samples per averaged angle (default 5)")
     p.add_argument("--starts", type=int, default=3, help="multi-start count (default 3)")
     p.add_argument("--seed", type=int, default=0, help="seed of the random starts")
+    p.add_argument("--no-revolved-start", action="store_true",
+                   help="skip the start from the best revolved design (vleo optimise --objective piclas)")
     p.add_argument("-o", "--out", required=True, help="design JSON")
     p.add_argument("--mesh", default=None, help="also write the closed triangle mesh (.stl, .obj or .ply)")
     p.set_defaults(func=run)
@@ -84,7 +86,7 @@ def _run(args, spec, outputs) -> int:
 
     atm = pf.atmosphere_input("--atmosphere", args.atmosphere) if args.atmosphere else Atmosphere.paper_350km()
     surface = Surface(args.alpha_t, args.g, args.wall_temperature)
-    res = optimise_freeform(spec, atm, surface)
+    res = optimise_freeform(spec, atm, surface, revolved_start=not args.no_revolved_start)
     d = res.to_json()
     d["atmosphere"] = atm.as_table()
     d["vleo_version"] = __version__

@@ -272,48 +272,87 @@ def _support(vertices, normals):
     return np.max(vertices @ normals.T, axis=0)
 
 
+def _finish(prob: Problem, spec: FreeformSpec, h) -> np.ndarray:
+    """Make h a start that keeps the linear constraints where it can: nose at 0, planes raised off the
+    payload (and the 1 mm ball), the tail planes from the side planes (equalities), windward planes behind
+    the tail's start line; then the group means (symmetry). Returns z."""
+    n = prob.normals
+    h = np.array(h, float)
+    h[0] = 0.0
+    length = h[1]
+    sup = np.maximum(payload_support(spec.payload_kind(), n), MIN_HALF_WIDTH_M)
+    lower = sup + n[:, 0] * 0.5 * length
+    h[2:] = np.maximum(h[2:], lower[2:])
+    if prob.tail:
+        t = np.radians(spec.tail_angle_deg)
+        x0 = (1.0 - spec.tail_fraction) * spec.length_m
+        side = np.abs(prob.polar_deg - 90.0) < 1e-9
+        side_of = {int(prob.azimuth[k]): k for k in np.nonzero(side)[0]}
+        h[side] = np.maximum(h[side], MIN_TAIL_END_M + spec.tail_fraction * spec.length_m * np.tan(t))
+        for k in range(2, len(n)):
+            s_k = side_of[int(prob.azimuth[k])]
+            if prob.polar_deg[k] > 90.0 + 1e-9:
+                h[k] = x0 * np.sin(t) + h[s_k] * np.cos(t)
+            elif prob.polar_deg[k] < 90.0 - 1e-9:
+                h[k] = max(h[k], n[k, 0] * x0 + np.sin(np.radians(prob.polar_deg[k])) * h[s_k])
+    return np.bincount(prob.groups, weights=h) / np.bincount(prob.groups)
+
+
 def _complete(prob: Problem, spec: FreeformSpec, h_side, length, chamfer):
-    """h from the side ring, nose at 0 and base at `length`: every other plane at the support of that
-    prism minus `chamfer` x its mean side support, then the payload, the tail equalities and the
-    symmetry (group mean)."""
+    """The prism of the side ring h_side from x = 0 to `length`, every other plane at the prism's support
+    minus `chamfer` x its mean side support (so that every face is present), then _finish."""
     n = prob.normals
     h = np.full(len(n), 10.0 * length)
     side = np.abs(prob.polar_deg - 90.0) < 1e-9
     h[0], h[1] = 0.0, length
     h[side] = h_side
-    prism = polytope(n[np.r_[0, 1, np.nonzero(side)[0]]], h[np.r_[0, 1, np.nonzero(side)[0]]])
+    keep = np.r_[0, 1, np.nonzero(side)[0]]
+    prism = polytope(n[keep], h[keep])
     rest = ~side
     rest[:2] = False
     h[rest] = _support(prism.vertices, n[rest]) - chamfer * float(np.mean(h_side))
-    # payload and ball: raise planes that would cut them
-    sup = np.maximum(payload_support(spec.payload_kind(), n), MIN_HALF_WIDTH_M)
-    lower = sup + n[:, 0] * 0.5 * length
-    lower[0] = 0.0
-    h[2:] = np.maximum(h[2:], lower[2:])
-    if prob.tail:
-        t = np.radians(spec.tail_angle_deg)
-        x0 = (1.0 - spec.tail_fraction) * spec.length_m
-        side_of = {int(j): k for k in np.nonzero(side)[0] for j in [prob.azimuth[k]]}
-        for k in range(2, len(n)):
-            if prob.polar_deg[k] > 90.0 + 1e-9:
-                h[k] = x0 * np.sin(t) + h[side_of[int(prob.azimuth[k])]] * np.cos(t)
-            elif prob.polar_deg[k] < 90.0 - 1e-9:
-                s = side_of[int(prob.azimuth[k])]
-                h[k] = max(h[k], n[k, 0] * x0 + np.sin(np.radians(prob.polar_deg[k])) * h[s])
-    z = np.bincount(prob.groups, weights=h) / np.bincount(prob.groups)
-    return z
+    return _finish(prob, spec, h)
 
 
-def start_points(prob: Problem, spec: FreeformSpec, rng) -> list:
-    """(name, z) pairs: the slightly chamfered cylinder (prism), the square box where the symmetry allows
-    it, then random perturbations of the cylinder; each scaled in cross-section to the volume."""
+_PROFILE_CACHE: dict = {}
+
+
+def revolved_profile(spec: FreeformSpec, atm, surface, tail_pct: float | None = None):
+    """(x, f) of the best revolved design so far: vleo.design.optimise's shape (a) with the `piclas`
+    objective (the 3D body's drag under the same panel model) at the spec's V, L, tail and surface."""
+    from vleo.design.optimise import optimise_profile
+
+    tail_pct = 100.0 * spec.tail_fraction if tail_pct is None else tail_pct
+    atm = atm or Atmosphere.paper_350km()
+    key = (repr(atm.as_table()), surface, float(tail_pct), spec.volume_m3, spec.length_m, spec.tail_angle_deg)
+    if key not in _PROFILE_CACHE:  # a few seconds each; resolution studies reuse them
+        res = optimise_profile("a", tail_pct, surface, atm, volume_m3=spec.volume_m3, length_m=spec.length_m,
+                               objective="piclas", tail_angle_deg=spec.tail_angle_deg)
+        _PROFILE_CACHE[key] = (np.asarray(res.x, float), np.asarray(res.f, float))
+    return _PROFILE_CACHE[key]
+
+
+def _revolved_h(prob: Problem, x, f, r):
+    """Support values of the body of revolution of the profile (x, r f) (circumscribing polytope):
+    h(n) = max_i n_x x_i + |n_perp| r f_i."""
+    n = prob.normals
+    return np.max(np.outer(x, n[:, 0]) + np.outer(r * f, np.hypot(n[:, 1], n[:, 2])), axis=0)
+
+
+def start_points(prob: Problem, spec: FreeformSpec, rng, profiles=None) -> list:
+    """(name, z) pairs: the revolved designs of `profiles` ({name: (x, f)}) if given, the slightly chamfered cylinder
+    (prism), the square box where the symmetry allows it, then random perturbations of the cylinder;
+    each scaled in cross-section to the volume."""
     L = spec.length_m if spec.length_m is not None else 3.0 * spec.volume_m3 ** (1.0 / 3.0)
     side = np.abs(prob.polar_deg - 90.0) < 1e-9
     phi = 2.0 * np.pi * prob.azimuth[side] / spec.n_azimuth
+    out = []
+    for name, (x, f) in (profiles or {}).items():
+        out.append((name, _fit_volume(prob, spec, lambda r, x=x, f=f: _finish(prob, spec, _revolved_h(prob, x, f, r)),
+                                      lo=0.2, hi=2.0)))
     shapes = [("cylinder", np.ones(side.sum()))]
     if spec.symmetry != "axisymmetric":
         shapes.append(("box", np.abs(np.cos(phi)) + np.abs(np.sin(phi))))
-    out = []
     for name, shape in shapes:
         out.append((name, _fit_volume(prob, spec, lambda r, s=shape: _complete(prob, spec, r * s, L, CHAMFER))))
     k = 0
@@ -323,23 +362,20 @@ def start_points(prob: Problem, spec: FreeformSpec, rng) -> list:
 
         def make(r, noise=noise):
             z = _complete(prob, spec, r * np.ones(side.sum()), L, CHAMFER)
-            zz = z.copy()
             free = np.ones(prob.n_groups, bool)
             free[prob.groups[:2]] = False  # nose gauge and length stay
-            zz[free] = z[free] * noise[free]
-            h = prob.expand(zz)
-            return _complete(prob, spec, h[side], L, CHAMFER) if prob.tail else zz
+            z[free] = z[free] * noise[free]
+            return _finish(prob, spec, prob.expand(z))
 
         out.append((f"random{k}", _fit_volume(prob, spec, make)))
     return out[:spec.starts]
 
 
-def _fit_volume(prob, spec, make):
-    """make(r) -> z; the r that gives the spec's volume (bisection on the side scale)."""
+def _fit_volume(prob, spec, make, lo=1e-3, hi=0.05):
+    """make(r) -> z; the r that gives the spec's volume (root in the lateral scale r)."""
     def excess(r):
         return polytope(prob.normals, prob.expand(make(r))).volume_m3 - spec.volume_m3
 
-    lo, hi = 1e-3, 0.05
     while excess(hi) < 0:
         hi *= 2.0
         if hi > 1e3:
@@ -524,11 +560,15 @@ def _solve_polished(prob, ev, z0, scale, maxiter, rounds):
 
 
 def optimise_freeform(spec: FreeformSpec, atmosphere: Atmosphere | None = None, surface: Surface | None = None,
-                      maxiter: int = 400, polish_rounds: int = 6, coefficients=None) -> FreeformResult:
+                      maxiter: int = 400, polish_rounds: int = 6, coefficients=None,
+                      revolved_start: bool = True) -> FreeformResult:
     """Minimise the panel-model drag of a convex polytope body under `spec`'s constraints (multi-start).
 
     coefficients: drag per area of every normal of build_problem(spec) to use instead of the panel
-    model's (for checks against closed forms, e.g. the Wulff shape)."""
+    model's (for checks against closed forms, e.g. the Wulff shape).
+    revolved_start: the first start is the circumscribed polytope of the best revolved design so far
+    (vleo.design.optimise, shape a, objective piclas, same V, L, tail, surface), scaled to V: the
+    free-form result is then never worse than that design in this parametrisation."""
     if not isinstance(spec, FreeformSpec):
         spec = FreeformSpec.from_config(spec)
     if surface is None or not isinstance(surface, Surface):
@@ -545,17 +585,25 @@ def optimise_freeform(spec: FreeformSpec, atmosphere: Atmosphere | None = None, 
     ev = _Evaluator(prob, c, scale, d_cyl, spec.volume_m3)
     rng = np.random.default_rng(int(spec.seed))
     rows, best = [], None
-    for name, z0 in start_points(prob, spec, rng):
+    profiles = {}
+    if revolved_start and spec.length_m is not None:
+        # the best revolved designs so far: with the spec's tail, or, for a free rear, without a tail and
+        # with the paper's 25 % tail (the rear rings can follow its 8 deg slope)
+        for pct in ([100.0 * spec.tail_fraction] if prob.tail else [0.0, 25.0])[:spec.starts]:
+            profiles[f"revolved-t{pct:g}"] = revolved_profile(spec, atm, surface, pct)
+    for name, z0 in start_points(prob, spec, rng, profiles):
         t1 = time.perf_counter()
+        start_drag = float(c @ polytope(prob.normals, prob.expand(z0)).areas)
         try:
             z, drag, poly, nit, polished, res = _solve_polished(prob, ev, z0, scale, maxiter, polish_rounds)
             h = prob.expand(z)
             viol = max(prob.violation(h) / scale, abs(poly.volume_m3 / spec.volume_m3 - 1.0))
-            row = {"start": name, "drag_N": drag, "success": bool(res.success), "nit": nit,
+            row = {"start": name, "start_drag_N": start_drag, "drag_N": drag, "success": bool(res.success), "nit": nit,
                    "polish_rounds": polished, "message": str(res.message), "max_violation": viol,
                    "wall_s": time.perf_counter() - t1}
         except VleoInputError as exc:  # the iterate left the feasible region and lost its interior
-            row = {"start": name, "drag_N": float("nan"), "success": False, "nit": 0, "polish_rounds": 0,
+            row = {"start": name, "start_drag_N": start_drag, "drag_N": float("nan"), "success": False, "nit": 0,
+                   "polish_rounds": 0,
                    "message": str(exc), "max_violation": float("inf"), "wall_s": time.perf_counter() - t1}
             h = None
         rows.append(row)
