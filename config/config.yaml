@@ -128,3 +128,4 @@ freeform:                        # beyond the paper: free-form convex 3D bodies 
   seed: 0
   resolutions: [[4, 8], [6, 16], [8, 24]]
   resolution_surfaces: [0.95, 0.20]
+  resolution_symmetries: [axisymmetric, quad]

@@ -64,3 +64,4 @@ freeform:                        # one design per kind of surface, coarse polyto
   starts: 1
   resolutions: [[3, 8], [4, 8]]
   resolution_surfaces: [0.95]
+  resolution_symmetries: [axisymmetric, quad]

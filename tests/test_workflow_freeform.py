@@ -18,7 +18,8 @@ SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 SMALL = """\
 grid: {surfaces: [0.95], shapes: [a], tails: [25], rings: [], ring_surfaces: [], aoa_bodies: [reference]}
 better_designs: {objectives: []}
-freeform: {surfaces: [0.95, 0.00], resolutions: [[3, 8], [4, 8]], resolution_surfaces: [0.95]}
+freeform: {surfaces: [0.95, 0.00], resolutions: [[3, 8], [4, 8]], resolution_surfaces: [0.95],
+           resolution_symmetries: [axisymmetric, quad]}
 """
 TARGETS = ["results/tables/freeform_designs.csv", "results/figures/freeform_views.png",
            "results/tables/freeform_resolution.csv"]
@@ -82,7 +83,10 @@ def test_freeform_meshes_meet_the_constraints(workdir):
         assert facts["x_min_m"] == pytest.approx(0.0, abs=1e-12)  # the study frame: nose at x = 0
         assert facts["hull_volume_excess"] < 1e-6  # convex: the panel model is exact
     res = pd.read_csv(workdir / "results/tables/freeform_resolution.csv")
-    assert list(zip(res["n_polar"], res["n_azimuth"])) == [(3, 8), (4, 8)]
+    assert set(zip(res["symmetry"], res["n_polar"], res["n_azimuth"])) == {
+        (sym, n, 8) for sym in ("axisymmetric", "quad") for n in (3, 4)}
+    assert (res["drag_vs_finest_pct"].groupby(res["symmetry"]).last() == 0).all()
+    assert res.loc[res["symmetry"] == "axisymmetric", "gain_vs_axisymmetric_pct"].eq(0).all()
     assert (workdir / "results/figures/freeform_views.png").stat().st_size > 10_000
 
 

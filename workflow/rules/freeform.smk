@@ -35,13 +35,14 @@ rule optimise_freeform_resolution:
     input:
         atmosphere=f"{RESULTS}/atmosphere.json",
     output:
-        json=f"{RESULTS}/freeform/resolution/{{ff}}_p{{np}}_a{{na}}.json",
+        json=f"{RESULTS}/freeform/resolution/{{ff}}_{{sym}}_p{{np}}_a{{na}}.json",
     log:
-        f"{RESULTS}/logs/freeform/resolution/{{ff}}_p{{np}}_a{{na}}.log",
+        f"{RESULTS}/logs/freeform/resolution/{{ff}}_{{sym}}_p{{np}}_a{{na}}.log",
     benchmark:
-        f"{RESULTS}/benchmarks/freeform/resolution/{{ff}}_p{{np}}_a{{na}}.tsv"
+        f"{RESULTS}/benchmarks/freeform/resolution/{{ff}}_{{sym}}_p{{np}}_a{{na}}.tsv"
     wildcard_constraints:
         ff=FREEFORM_FF,
+        sym=r"axisymmetric|quad|mirror|none",
         np=r"\d+",
         na=r"\d+",
     threads: 1

@@ -20,8 +20,9 @@ def _freeform_parts(wildcards):
 def freeform_spec(wildcards):
     """FreeformSpec.from_config input of one design (resolution wildcards: another n_polar, n_azimuth)."""
     tail, _ = _freeform_parts(wildcards)
-    res = (int(wildcards.np), int(wildcards.na)) if hasattr(wildcards, "np") else None
-    return spec_config(FREEFORM, config["body"], tail, res)
+    if not hasattr(wildcards, "np"):
+        return spec_config(FREEFORM, config["body"], tail)
+    return spec_config(FREEFORM, config["body"], tail, (int(wildcards.np), int(wildcards.na)), wildcards.sym)
 
 
 def freeform_surface(wildcards):
@@ -75,19 +76,20 @@ def freeform_stls(wildcards=None):
 
 
 def freeform_resolution_keys():
-    """(surface, tail %, (n_polar, n_azimuth)) of every run of the resolution study, in input order."""
+    """(surface, tail %, symmetry, (n_polar, n_azimuth)) of every run of the resolution study, in input order."""
     return [
-        (float(s), int(t), tuple(r))
+        (float(s), int(t), sym, tuple(r))
         for s in FREEFORM["resolution_surfaces"]
         for t in FREEFORM["tails"]
+        for sym in FREEFORM["resolution_symmetries"]
         for r in FREEFORM["resolutions"]
     ]
 
 
 def freeform_resolution_runs(wildcards=None):
     return [
-        f"{RESULTS}/freeform/resolution/t{t}-s{fmt_surface(s)}_p{r[0]}_a{r[1]}.json"
-        for s, t, r in freeform_resolution_keys()
+        f"{RESULTS}/freeform/resolution/t{t}-s{fmt_surface(s)}_{sym}_p{r[0]}_a{r[1]}.json"
+        for s, t, sym, r in freeform_resolution_keys()
     ]
 
 

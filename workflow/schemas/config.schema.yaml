@@ -701,9 +701,16 @@ properties:
           minItems: 2
           maxItems: 2
         default: [[4, 8], [6, 16], [8, 24]]
-        description: "resolution study, `[n_polar, n_azimuth]` per level: the optimum at each level and surface of `resolution_surfaces` (panel model only, no DSMC), `results/tables/freeform_resolution.{csv,md}`"
+        description: "resolution study, `[n_polar, n_azimuth]` per level: the optimum at each level, symmetry of `resolution_symmetries` and surface of `resolution_surfaces` (panel model only, no DSMC), `results/tables/freeform_resolution.{csv,md}`"
       resolution_surfaces:
         type: array
         items: {$ref: "#/$defs/unit_interval"}
         default: [0.95, 0.20]
         description: surfaces of the resolution and multi-start study (empty for none)
+      resolution_symmetries:
+        type: array
+        items: {type: string, enum: [axisymmetric, quad, mirror, none]}
+        minItems: 1
+        uniqueItems: true
+        default: [axisymmetric, quad]
+        description: "symmetries of the resolution study: each level is optimised once per symmetry, and the best non-axisymmetric drag against the axisymmetric one (`vleo.design.freeform_study.revolved_verdict`) answers \"is a revolved body optimal?\" per surface and level"

@@ -247,12 +247,14 @@ def _freeform_errors(ff: dict | None, body: dict) -> list[str]:
         return errors
     from vleo.study.freeform_study import spec_config
 
-    levels = [None] + [tuple(r) for r in ff.get("resolutions", [])] if ff.get("resolution_surfaces") else [None]
+    levels = [(None, None)]
+    if ff.get("resolution_surfaces"):
+        levels += [(tuple(r), sym) for sym in ff.get("resolution_symmetries", []) for r in ff.get("resolutions", [])]
     for tail in ff.get("tails", []):
-        for res in levels:
-            where = f"tail {tail}" + (f", resolutions {list(res)}" if res else "")
+        for res, sym in levels:
+            where = f"tail {tail}" + (f", resolutions {list(res)}, symmetry {sym}" if res else "")
             try:
-                FreeformSpec.from_config(spec_config(ff, body, tail, res))
+                FreeformSpec.from_config(spec_config(ff, body, tail, res, sym))
             except (VleoInputError, TypeError, ValueError, KeyError) as exc:
                 errors.append(f"freeform ({where}): {exc}")
                 break

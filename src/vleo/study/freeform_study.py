@@ -13,47 +13,62 @@ SPEC_KEYS = ("symmetry", "n_polar", "n_azimuth", "tail_angle_deg", "payload", "c
              "n_attitudes", "starts", "seed")
 
 
-def spec_config(ff: dict, body: dict, tail_pct: int, resolution: tuple[int, int] | None = None) -> dict:
+def spec_config(ff: dict, body: dict, tail_pct: int, resolution: tuple[int, int] | None = None,
+                symmetry: str | None = None) -> dict:
     """`FreeformSpec.from_config` input of one design: the study's L and V (config `body`), the tail as a
     length fraction (config `freeform.tails` is in % of L, like the grid's), optionally another
-    (n_polar, n_azimuth) for the resolution study."""
+    (n_polar, n_azimuth) and symmetry for the resolution study."""
     cfg = {k: ff[k] for k in SPEC_KEYS if k in ff}
     cfg.update(length_m=float(body["length_m"]), volume_m3=float(body["volume_m3"]),
                tail_fraction=int(tail_pct) / 100.0)
     if resolution is not None:
         cfg.update(n_polar=int(resolution[0]), n_azimuth=int(resolution[1]))
+    if symmetry is not None:
+        cfg["symmetry"] = str(symmetry)
     return cfg
 
 
-def result_row(result: dict, surface: float, tail_pct: int, resolution: tuple[int, int]) -> dict:
+def result_row(result: dict, surface: float, tail_pct: int, symmetry: str, resolution: tuple[int, int]) -> dict:
     """One row of the resolution / multi-start table from an optimum's JSON (FreeformResult.to_json plus
-    the optimise step's `workflow` block: CPU and wall time)."""
-    m, wf = result["metrics"], result.get("workflow", {})
+    the optimise step's `workflow` block), in the column names of vleo.design.freeform_study.resolution_study."""
+    m, wf, spec = result["metrics"], result.get("workflow", {}), result.get("spec", {})
+    starts = result.get("starts", [])
+    drags = [float(r["drag_N"]) for r in starts]
+    ok = [v for v in drags if math.isfinite(v)]
     best = float(m["drag_N"])
-    starts = [float(r["drag_N"]) for r in result.get("starts", [])]
-    ok = [v for v in starts if math.isfinite(v)]
-    return {"alpha_t=g": f"{float(surface):.2f}", "tail_pct": int(tail_pct), "n_polar": int(resolution[0]),
-            "n_azimuth": int(resolution[1]), "n_planes": len(result["h"]), "n_faces": int(m["n_faces"]),
-            "drag_N": best, "drag_vs_cylinder_pct": float(m["drag_vs_cylinder_pct"]),
+    revolved = [float(r.get("start_drag_N", math.nan)) for r in starts if str(r["start"]).startswith("revolved")]
+    return {"alpha_t": float(surface), "g": float(surface), "chi_max_deg": float(spec.get("chi_max_deg", 0.0)),
+            "sideslip_max_deg": float(spec.get("sideslip_max_deg", 0.0)), "tail_pct": int(tail_pct),
+            "symmetry": symmetry, "n_polar": int(resolution[0]), "n_azimuth": int(resolution[1]),
+            "n_planes": len(result["h"]), "n_faces": int(m["n_faces"]), "drag_N": best,
+            "cylinder_drag_N": float(m["cylinder_drag_N"]), "drag_vs_cylinder_pct": float(m["drag_vs_cylinder_pct"]),
+            "revolved_start_drag_N": min(revolved) if revolved else math.nan,
+            "best_start": next((r["start"] for r in starts if float(r["drag_N"]) == best), ""),
             "frontal_area_m2": float(m["frontal_area_m2"]), "volume_m3": float(m["volume_m3"]),
-            "length_m": float(m["length_m"]), "converged": bool(m["converged"]), "n_starts": len(starts),
-            "starts_failed": len(starts) - len(ok),
+            "length_m": float(m["length_m"]), "converged": bool(m["converged"]), "starts": len(starts),
+            "starts_failed": len(drags) - len(ok),
             "starts_within_0.1pct": sum(1 for v in ok if v <= best * 1.001),
-            "worst_start_pct": 100.0 * (max(ok) / best - 1.0) if ok else float("nan"),
-            "cpu_s": float(wf.get("cpu_s", float("nan"))), "wall_s": float(m["wall_s"])}
+            "start_spread_pct": 100.0 * (max(ok) / min(ok) - 1.0) if ok else math.nan,
+            "cpu_s": float(wf.get("cpu_s", math.nan)), "wall_s": float(m["wall_s"])}
 
 
 def resolution_table(rows: list[dict]):
-    """The resolution study: per surface, each level's optimum and its change against the finest level."""
+    """The resolution study: per surface, tail and symmetry, each level's optimum and its change against the
+    finest level; per level, the best non-axisymmetric body against the axisymmetric one (gain_vs_axisymmetric_pct
+    > 0: the non-revolved body has less drag)."""
     import pandas as pd
 
     df = pd.DataFrame(rows)
     if df.empty:
         return df
-    df = df.sort_values(["alpha_t=g", "tail_pct", "n_polar", "n_azimuth"], ascending=[False, True, True, True],
-                        ignore_index=True)
-    finest = df.groupby(["alpha_t=g", "tail_pct"])["drag_N"].transform("last")
+    df = df.sort_values(["alpha_t", "tail_pct", "symmetry", "n_polar", "n_azimuth"],
+                        ascending=[False, True, True, True, True], ignore_index=True)
+    finest = df.groupby(["alpha_t", "tail_pct", "symmetry"])["drag_N"].transform("last")
     df["drag_vs_finest_pct"] = 100.0 * (df["drag_N"] / finest - 1.0)
+    key = ["alpha_t", "tail_pct", "n_polar", "n_azimuth"]
+    axi = df[df["symmetry"] == "axisymmetric"].set_index(key)["drag_N"]
+    df["gain_vs_axisymmetric_pct"] = [100.0 * (1.0 - r.drag_N / axi[tuple(r[key])]) if tuple(r[key]) in axi.index
+                                      else math.nan for _, r in df.iterrows()]
     return df
 
 
