@@ -28,8 +28,8 @@ write_table(
     "Free-form optimum against the polytope's resolution (panel model, no DSMC)",
     "drag_N: the optimum's panel-model drag (the DSMC's wall kernel) at α_T = g, aligned; drag_vs_cylinder_pct: "
     "against the constraint cylinder in the same measure; drag_vs_finest_pct: against the finest level of the "
-    "same surface and tail; n_starts, starts_failed, starts_within_0.1pct, worst_start_pct: the multi-start "
-    "(how many starts fail, how many reach the best within 0.1 %, how far the worst local optimum is); "
+    "same surface, tail and symmetry; starts, starts_failed, starts_within_0.1pct, start_spread_pct: the multi-start "
+    "(how many starts fail, how many reach the best within 0.1 %, how far apart the local optima are); "
     "gain_vs_axisymmetric_pct: drag of this symmetry's optimum below the axisymmetric one at the same level. "
     + " ".join(verdicts),
     html_path=out.html,
