@@ -31,7 +31,7 @@ def spec_config(ff: dict, body: dict, tail_pct: int, resolution: tuple[int, int]
 def result_row(result: dict, surface: float, tail_pct: int, symmetry: str, resolution: tuple[int, int]) -> dict:
     """One row of the resolution / multi-start table from an optimum's JSON (FreeformResult.to_json plus
     the optimise step's `workflow` block), in the column names of vleo.design.freeform_study.resolution_study."""
-    m, wf, spec = result["metrics"], result.get("workflow", {}), result.get("spec", {})
+    m, spec = result["metrics"], result.get("spec", {})
     starts = result.get("starts", [])
     drags = [float(r["drag_N"]) for r in starts]
     ok = [v for v in drags if math.isfinite(v)]
@@ -49,7 +49,7 @@ def result_row(result: dict, surface: float, tail_pct: int, symmetry: str, resol
             "starts_failed": len(drags) - len(ok),
             "starts_within_0.1pct": sum(1 for v in ok if v <= best * 1.001),
             "start_spread_pct": 100.0 * (max(ok) / min(ok) - 1.0) if ok else math.nan,
-            "cpu_s": float(wf.get("cpu_s", math.nan)), "wall_s": float(m["wall_s"])}
+            "wall_s": float(m["wall_s"])}  # (CPU time: the JSON's workflow block; tables carry no timing but wall_s)
 
 
 def resolution_table(rows: list[dict]):
