@@ -6,7 +6,7 @@ import pytest
 
 from vleo.study.aggregate import all_cases_table
 from vleo.study.config_check import check_config, payload_fit_errors
-from vleo.study.freeform_table import freeform_designs_table, select_cases, verdict
+from vleo.study.freeform_table import freeform_designs_table, payload_text, select_cases, verdict
 from vleo.study.grid import freeform_body, freeform_cases, parse_body
 from vleo.study.records import case_record
 
@@ -49,8 +49,11 @@ def test_rows_are_the_best_of_each_kind(df):
     assert picked[(0.95, "best body objective")] == "opt-a-t25-s0.95-body"
     assert (0.95, "best piclas objective") not in picked  # not flown: no row
     assert picked[(0.0, "best ring")] == "ring2" and (0.0, "best paper objective") not in picked
-    table = freeform_designs_table(df, [0.95, 0.0], panel={"freeform-t0-s0.95_at0.95_g0.95_aoa0": 6.5e-6})
+    table = freeform_designs_table(df, [0.95, 0.0], panel={"freeform-t0-s0.95_at0.95_g0.95_aoa0": 6.5e-6},
+                                   payloads={"freeform-t0-s0.95": payload_text({"box": [0.3, 0.06, 0.06]})})
     ff = table[table["role"] == "free-form optimum"]
+    assert list(ff["payload"]) == ["box 0.3 x 0.06 x 0.06 m", "", ""]
+    assert payload_text({"cylinder": [0.3, 0.03]}) == "cylinder 0.3 x r 0.03 m" and payload_text(None) == ""
     assert list(ff["design"]) == ["freeform-t0-s0.95", "freeform-t25-s0.95", "freeform-t0-s0.00"]
     assert "opt-a-t25-s0.65" not in set(table["design"])
 

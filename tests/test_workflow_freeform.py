@@ -7,19 +7,21 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
+import trimesh
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 # Over config/test.yaml: one paper-objective design and the reference to compare with at 0.95, no rings, no other
 # objectives (the study's full comparison is the same code on more rows); free-form bodies at a diffuse and a
-# fully specular surface, a two-level resolution study.
+# fully specular surface, each holding a payload box, and a two-level resolution study.
 SMALL = """\
 grid: {surfaces: [0.95], shapes: [a], tails: [25], rings: [], ring_surfaces: [], aoa_bodies: [reference]}
 better_designs: {objectives: []}
 freeform: {surfaces: [0.95, 0.00], resolutions: [[3, 8], [4, 8]], resolution_surfaces: [0.95],
-           resolution_symmetries: [axisymmetric, quad]}
+           resolution_symmetries: [axisymmetric, quad], payload: {box: [0.3, 0.06, 0.06]}}
 """
 TARGETS = ["results/tables/freeform_designs.csv", "results/figures/freeform_views.png",
            "results/tables/freeform_resolution.csv"]
@@ -27,6 +29,12 @@ TARGETS = ["results/tables/freeform_designs.csv", "results/figures/freeform_view
 # drags differ only by the DSMC's noise: |panel - DSMC| < K_SIGMA standard errors (two cases: a false alarm at
 # 4 sigma has probability ~1e-4).
 K_SIGMA = 4.0
+
+
+def _inside_hull(mesh, points, tol=1e-9):
+    """Points on or inside a convex mesh: below every face plane (to tol metres)."""
+    n, c = mesh.face_normals, mesh.triangles_center
+    return bool(((points[:, None, :] - c[None]) * n[None]).sum(axis=2).max() <= tol)
 
 
 def _copy_study(work: Path):
@@ -82,6 +90,15 @@ def test_freeform_meshes_meet_the_constraints(workdir):
         assert abs(facts["volume_rel_error"]) < 1e-3 and facts["length_m"] <= 0.5 * (1 + 1e-6)
         assert facts["x_min_m"] == pytest.approx(0.0, abs=1e-12)  # the study frame: nose at x = 0
         assert facts["hull_volume_excess"] < 1e-6  # convex: the panel model is exact
+        # the payload box (centred on the flow axis, mid-length) lies inside the flown body
+        design = json.loads((workdir / f"results/freeform/{body}.json").read_text())
+        assert design["spec"]["payload"] == {"box": [0.3, 0.06, 0.06]}
+        mesh = trimesh.load(workdir / f"results/meshes/{body}.stl")
+        corners = np.array([[x, y, z] for x in (-0.15, 0.15) for y in (-0.03, 0.03) for z in (-0.03, 0.03)])
+        corners[:, 0] += 0.5 * facts["length_m"]
+        assert _inside_hull(mesh, corners), body  # convex: inside = below every face plane
+    table = pd.read_csv(workdir / "results/tables/freeform_designs.csv")
+    assert set(table.loc[table["objective"] == "freeform", "payload"]) == {"box 0.3 x 0.06 x 0.06 m"}
     res = pd.read_csv(workdir / "results/tables/freeform_resolution.csv")
     assert set(zip(res["symmetry"], res["n_polar"], res["n_azimuth"])) == {
         (sym, n, 8) for sym in ("axisymmetric", "quad") for n in (3, 4)}

@@ -106,6 +106,7 @@ rule freeform_table:
     threads: 1
     params:
         surfaces=FREEFORM_SURFACES,
+        bodies=FREEFORM_BODIES,
         wall_temperature_K=config["body"]["wall_temperature_K"],
     script:
         "../scripts/freeform_table.py"

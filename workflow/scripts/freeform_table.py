@@ -5,7 +5,7 @@ from vleo.physics.atmosphere import Atmosphere
 from vleo.study.adapter import setup
 from vleo.study.aero_compare import aero_vs_dsmc_table
 from vleo.study.aggregate import all_cases_table
-from vleo.study.freeform_table import freeform_designs_table, select_cases, summary_lines
+from vleo.study.freeform_table import freeform_designs_table, payload_text, select_cases, summary_lines
 from vleo.study.tables import write_table
 
 log = setup(snakemake)
@@ -21,7 +21,8 @@ for _, _, r in picked:
 atm = Atmosphere.from_table(read_json(inp.atmosphere))
 panel = aero_vs_dsmc_table(cases, atm, p.wall_temperature_K) if cases else None
 drag = {} if panel is None else dict(zip(panel["case"], panel["drag_panel_N"]))
-table = freeform_designs_table(df, p.surfaces, drag)
+payloads = {body: payload_text(read_json(path)["spec"].get("payload")) for body, path in zip(p.bodies, inp.designs)}
+table = freeform_designs_table(df, p.surfaces, drag, payloads)
 lines = summary_lines(table)
 write_table(
     table,

@@ -18,7 +18,7 @@ from vleo.study.grid import FREEFORM_OBJECTIVE, PAPER_OBJECTIVE, fmt_surface
 # the kinds of design compared at each surface, in the table's order: (role, selector of all_cases rows)
 ROLES = ("free-form optimum", "best paper objective", "best body objective", "best piclas objective", "best ring",
          "reference")
-COLUMNS = ["alpha_t", "g", "role", "design", "objective", "shape", "tail_pct", "dlifetime_pct",
+COLUMNS = ["alpha_t", "g", "role", "design", "objective", "shape", "tail_pct", "payload", "dlifetime_pct",
            "dlifetime_stderr_pct", "cd", "cd_stderr", "a_ref_m2", "cda_m2", "drag_dsmc_N", "drag_dsmc_stderr_N",
            "drag_panel_N", "panel_minus_dsmc_sigma", "freeform_gain_pp", "freeform_gain_stderr_pp",
            "freeform_gain_sigma", "verdict", "volume_m3", "length_m", "n_particles", "lifetime_d",
@@ -71,13 +71,15 @@ def verdict(gain_pp: float, stderr_pp: float, k: float = 1.0) -> str:
     return f"equal within {k:g}σ"
 
 
-def freeform_designs_table(df: pd.DataFrame, surfaces, panel: dict | None = None) -> pd.DataFrame:
+def freeform_designs_table(df: pd.DataFrame, surfaces, panel: dict | None = None,
+                           payloads: dict | None = None) -> pd.DataFrame:
     """The table from `all_cases_table` rows (free-form and compared cases, with the baseline).
 
-    panel: case id -> panel-model drag in N (vleo.aero, piclas kernel) for the rows that have one.
+    panel: case id -> panel-model drag in N (vleo.aero, piclas kernel) for the rows that have one;
+    payloads: free-form body id -> its payload envelope as text (config freeform.payload; '' for none).
     freeform_gain_pp on a compared row: the best free-form optimum's Δt_L at that surface minus this row's;
     on a free-form row: this optimum minus the best other *design* (optimised or ring; not the reference)."""
-    panel = panel or {}
+    panel, payloads = panel or {}, payloads or {}
     t0 = baseline_lifetime(df)
     e0_rel = float(df[_is_baseline(df)]["lifetime_stderr_d"].iloc[0]) / t0
     picked = select_cases(df, surfaces)
@@ -96,7 +98,8 @@ def freeform_designs_table(df: pd.DataFrame, surfaces, panel: dict | None = None
             drag_panel = float(panel.get(r.case, np.nan))
             rows.append({
                 "alpha_t": r.alpha_t, "g": r.g, "role": role, "design": r.body_id, "objective": _objective(r),
-                "shape": r["shape"], "tail_pct": r.tail_pct, "dlifetime_pct": r.dlifetime_pct,
+                "shape": r["shape"], "tail_pct": r.tail_pct, "payload": payloads.get(r.body_id, ""),
+                "dlifetime_pct": r.dlifetime_pct,
                 "dlifetime_stderr_pct": r.dlifetime_stderr_pct, "cd": r.cd, "cd_stderr": r.cd_stderr,
                 "a_ref_m2": r.a_ref_m2, "cda_m2": r.cda_m2, "drag_dsmc_N": r.drag_N,
                 "drag_dsmc_stderr_N": r.drag_stderr_N, "drag_panel_N": drag_panel,
@@ -130,3 +133,13 @@ def summary_lines(table: pd.DataFrame) -> list[str]:
             line += f"; panel model − DSMC drag = {r.panel_minus_dsmc_sigma:+.1f} σ"
         lines.append(line + ".")
     return lines
+
+
+def payload_text(payload: dict | None) -> str:
+    """`box 0.3 x 0.06 x 0.06 m` / `cylinder 0.3 x r 0.03 m` / '' (the envelope that had to fit inside)."""
+    if not payload:
+        return ""
+    kind, dims = next(iter(payload.items()))
+    if kind == "cylinder":
+        return f"cylinder {dims[0]:g} x r {dims[1]:g} m"
+    return f"{kind} " + " x ".join(f"{float(d):g}" for d in dims) + " m"
