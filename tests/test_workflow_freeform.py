@@ -108,16 +108,16 @@ def test_freeform_meshes_meet_the_constraints(workdir):
 
 
 # (a negative size and a payload longer than L: tests/test_fuzz_inputs.py, tests/test_freeform_table.py)
-@pytest.mark.parametrize("override, needle", [
-    ("freeform: {payload: {box: [0.45, 0.12, 0.12]}}", "freeform.payload.box = [0.45, 0.12, 0.12] does not fit"),
-    ("freeform: {symmetry: hexagonal}", "hexagonal"),
-    ("freeform: {symmetry: quad, n_azimuth: 10}", "n_azimuth a multiple of 4, got 10"),
+@pytest.mark.parametrize("override, needle, code", [
+    ("freeform: {payload: {box: [0.45, 0.12, 0.12]}}", "freeform.payload.box = [0.45, 0.12, 0.12] does not fit", 2),
+    ("freeform: {symmetry: hexagonal}", "hexagonal", None),  # the schema (Snakemake's own exit code, 1)
+    ("freeform: {symmetry: quad, n_azimuth: 10}", "n_azimuth a multiple of 4, got 10", 2),
 ])
-def test_bad_freeform_config_stops_before_any_job(tmp_path, override, needle):
+def test_bad_freeform_config_stops_before_any_job(tmp_path, override, needle, code):
     _copy_study(tmp_path)
     (tmp_path / "bad.yaml").write_text(override + "\n")
     res = subprocess.run(SNAKEMAKE + ["-n", "--configfile", "config/test.yaml", "bad.yaml"], cwd=tmp_path,
                          capture_output=True, text=True, timeout=300)
-    assert res.returncode != 0
+    assert res.returncode != 0 and res.returncode == (code or res.returncode)
     assert needle in res.stdout + res.stderr, (res.stdout + res.stderr)[-2000:]
     assert not (tmp_path / "results").exists()

@@ -150,8 +150,15 @@ def raise_for_config(config: dict) -> None:
 
 
 def preflight(config: dict, workflow=None) -> None:
-    """The Snakefile's one call after validate(): config cross-checks, then stale-lock recovery."""
-    raise_for_config(config)
+    """The Snakefile's one call after validate(): config cross-checks, then stale-lock recovery. A config that
+    cannot run stops Snakemake with exit code 2 (the project's code for bad input) and the messages, before any
+    job (`snakemake -n` included)."""
+    errors = check_config(config)
+    if errors:
+        import sys
+
+        print("vleo: invalid config:\n  " + "\n  ".join(errors), file=sys.stderr)
+        raise SystemExit(2)
     if workflow is not None:
         from vleo.study.locks import reclaim_stale_lock
 
