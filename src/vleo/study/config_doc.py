@@ -32,7 +32,9 @@ schema cannot express, also before any job runs (`snakemake -n` stops): every nu
 `grid.surfaces`, `grid.ring_surfaces` and `grid.aoa_surface` multiples of 0.01 (file names carry two
 decimals); no grid or `better_designs` list empty; `dsmc.min_particles` and `dsmc.pilot_particles` ≤
 `dsmc.max_particles`; every particle count ≥ species × 6 injection faces × `dsmc.batches`;
-`atmosphere.msis.date` an ISO 8601 date, `f107`/`f107a` ≤ 1000 and `ap` ≤ 400. Missing keys take the
+`atmosphere.msis.date` an ISO 8601 date, `f107`/`f107a` ≤ 1000 and `ap` ≤ 400; a `freeform.payload` that can
+fit in a convex body of `body.length_m` and `body.volume_m3`, and every free-form design and resolution level
+accepted by `vleo.design.freeform.FreeformSpec` (these checks exit with code 2). Missing keys take the
 schema's defaults (the values below). Units are SI unless the key says otherwise.
 
 | key | default | meaning |
