@@ -31,6 +31,17 @@ MIN_HALF_WIDTH_M = 1e-3  # every body contains a 1 mm ball at its mid-length poi
 MIN_TAIL_END_M = 1e-3  # the tail must not close to an edge (as vleo.design.optimise's min_end_height_m)
 CHAMFER = 0.02  # start points cut every inactive plane 2 % of the radius into the body: all faces present
 FEASIBILITY_TOL = 1e-7
+
+
+# Products on the optimiser's path go through einsum (plain C loops), not BLAS: a threaded BLAS sums in a
+# thread-count dependent order, and SLSQP amplifies 1e-16 differences into other iterates (measured:
+# 1 vs 2 OpenBLAS threads gave optima 3e-9 apart after different iteration counts). Same seed, same numbers.
+def mv(A, x) -> np.ndarray:
+    return np.einsum("ij,j->i", A, x)
+
+
+def dot(a, b) -> float:
+    return float(np.einsum("i,i->", a, b))
 POLISH_CUT = 0.005  # relative constraint violation accepted at an optimum
 
 
@@ -203,9 +214,9 @@ class Problem:
         """Largest linear-constraint violation, m."""
         v = [0.0]
         if len(self.b_eq):
-            v.append(float(np.max(np.abs(self.A_eq @ h - self.b_eq))))
+            v.append(float(np.max(np.abs(mv(self.A_eq, h) - self.b_eq))))
         if len(self.b_in):
-            v.append(float(np.max(self.b_in - self.A_in @ h)))
+            v.append(float(np.max(self.b_in - mv(self.A_in, h))))
         return max(v)
 
 
@@ -480,11 +491,11 @@ class _Evaluator:
 
     def drag(self, x):
         poly, _ = self._eval(x)
-        return float(self.c @ poly.areas) / self.d_ref
+        return dot(self.c, poly.areas) / self.d_ref
 
     def drag_grad(self, x):
         poly, H = self._eval(x)
-        return self.prob.reduce_grad(H @ self.c) * self.scale / self.d_ref
+        return self.prob.reduce_grad(mv(H, self.c)) * self.scale / self.d_ref
 
     def volume(self, x):
         poly, _ = self._eval(x)
@@ -500,9 +511,9 @@ def _solve(prob, ev, z0, scale, maxiter):
     Ain = prob.reduce_rows(prob.A_in) * scale
     cons = [{"type": "eq", "fun": ev.volume, "jac": ev.volume_grad}]
     if len(prob.b_eq):
-        cons.append({"type": "eq", "fun": lambda x: (Aeq @ x - prob.b_eq) / scale, "jac": lambda x: Aeq / scale})
+        cons.append({"type": "eq", "fun": lambda x: (mv(Aeq, x) - prob.b_eq) / scale, "jac": lambda x: Aeq / scale})
     if len(prob.b_in):
-        cons.append({"type": "ineq", "fun": lambda x: (Ain @ x - prob.b_in) / scale, "jac": lambda x: Ain / scale})
+        cons.append({"type": "ineq", "fun": lambda x: (mv(Ain, x) - prob.b_in) / scale, "jac": lambda x: Ain / scale})
     return minimize(ev.drag, z0 / scale, jac=ev.drag_grad, constraints=cons, method="SLSQP",
                     options={"maxiter": maxiter, "ftol": 1e-12})
 
@@ -521,7 +532,7 @@ def _reactivate(prob: Problem, z, scale):
     # keep the linear inequalities: raise the cut planes again where a row is violated (rows with one
     # free plane; the others stay as they were)
     for _ in range(3):
-        viol = prob.b_in - prob.A_in @ hk
+        viol = prob.b_in - mv(prob.A_in, hk)
         bad = np.nonzero(viol > 0.0)[0]
         if not len(bad):
             break
@@ -541,7 +552,7 @@ def _solve_polished(prob, ev, z0, scale, maxiter, rounds):
     res = _solve(prob, ev, z0, scale, maxiter)
     z = res.x * scale
     poly = polytope(prob.normals, prob.expand(z))
-    drag, nit, done = float(ev.c @ poly.areas), int(res.nit), 0
+    drag, nit, done = dot(ev.c, poly.areas), int(res.nit), 0
     for _ in range(rounds):
         zc, n_absent = _reactivate(prob, z, scale)
         if n_absent == 0:
@@ -550,7 +561,7 @@ def _solve_polished(prob, ev, z0, scale, maxiter, rounds):
         z2 = r2.x * scale
         h2 = prob.expand(z2)
         p2 = polytope(prob.normals, h2)
-        d2 = float(ev.c @ p2.areas)
+        d2 = dot(ev.c, p2.areas)
         ok = prob.violation(h2) / scale < FEASIBILITY_TOL and abs(p2.volume_m3 / ev.v_ref - 1) < FEASIBILITY_TOL
         nit += int(r2.nit)
         if not ok or d2 >= drag * (1.0 - 1e-9):
@@ -581,7 +592,7 @@ def optimise_freeform(spec: FreeformSpec, atmosphere: Atmosphere | None = None, 
     scale = spec.volume_m3 ** (1.0 / 3.0)
     h_cyl = cylinder_h(prob, spec)
     cyl = polytope(prob.normals, h_cyl)
-    d_cyl = float(c @ cyl.areas)
+    d_cyl = dot(c, cyl.areas)
     ev = _Evaluator(prob, c, scale, d_cyl, spec.volume_m3)
     rng = np.random.default_rng(int(spec.seed))
     rows, best = [], None
@@ -593,7 +604,7 @@ def optimise_freeform(spec: FreeformSpec, atmosphere: Atmosphere | None = None, 
             profiles[f"revolved-t{pct:g}"] = revolved_profile(spec, atm, surface, pct)
     for name, z0 in start_points(prob, spec, rng, profiles):
         t1 = time.perf_counter()
-        start_drag = float(c @ polytope(prob.normals, prob.expand(z0)).areas)
+        start_drag = dot(c, polytope(prob.normals, prob.expand(z0)).areas)
         try:
             z, drag, poly, nit, polished, res = _solve_polished(prob, ev, z0, scale, maxiter, polish_rounds)
             h = prob.expand(z)

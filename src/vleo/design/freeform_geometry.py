@@ -77,7 +77,7 @@ def interior_point(normals, h, hint=None):
     by more than 1e-6 of the largest |h| (saves the LP)."""
     scale = max(float(np.max(np.abs(h))), 1e-12)
     if hint is not None:
-        depth = float(np.min(h - normals @ hint))
+        depth = float(np.min(h - np.einsum("ij,j->i", normals, hint)))
         if depth > 1e-6 * scale:
             return np.asarray(hint, float), depth
     # Chebyshev centre: max r s.t. n_k . p + r <= h_k (|n_k| = 1)
@@ -110,13 +110,13 @@ def polytope(normals, h, hint=None) -> Polytope:
         np.minimum.at(label, pairs[:, 1], lo)
     _, first, inverse = np.unique(label, return_index=True, return_inverse=True)
     verts = pts[first]
-    on = np.abs(verts @ normals.T - h[None, :]) < tol  # (nv, K)
+    on = np.abs(np.einsum("vj,kj->vk", verts, normals) - h[None, :]) < tol  # (nv, K); einsum: no BLAS
     faces, areas, edges = [], np.zeros(len(h)), {}
     ref = np.where(np.abs(normals[:, :1]) < 0.9, [[1.0, 0.0, 0.0]], [[0.0, 1.0, 0.0]])
     basis1 = np.cross(normals, ref)
     basis1 /= np.linalg.norm(basis1, axis=1)[:, None]
     basis2 = np.cross(normals, basis1)  # (e1, e2, n) right-handed: increasing angle = counter-clockwise from outside
-    cos_nn = normals @ normals.T
+    cos_nn = np.einsum("ij,kj->ik", normals, normals)
     for k in range(len(h)):
         idx = np.nonzero(on[:, k])[0]
         if len(idx) < 3:
@@ -124,7 +124,7 @@ def polytope(normals, h, hint=None) -> Polytope:
             continue
         e1, e2 = basis1[k], basis2[k]
         rel = verts[idx] - verts[idx].mean(axis=0)
-        u, w = rel @ e1, rel @ e2
+        u, w = np.einsum("ij,j->i", rel, e1), np.einsum("ij,j->i", rel, e2)
         o = np.argsort(np.arctan2(w, u))
         ring, u, w = idx[o], u[o], w[o]
         nx = np.arange(1, len(ring) + 1) % len(ring)  # next vertex around the ring
