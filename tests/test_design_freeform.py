@@ -183,6 +183,15 @@ def test_payload_box_fits_inside_optimum():
     assert res.volume_m3 == pytest.approx(spec.volume_m3, rel=1e-7)
 
 
+def test_max_radius_envelope_holds():
+    R = 0.055
+    spec = FreeformSpec(symmetry="mirror", max_radius_m=R, **FAST)
+    res = optimise(spec, surface=Surface(0.2, 0.2))
+    r = np.hypot(res.polytope().vertices[:, 1], res.polytope().vertices[:, 2])
+    assert r.max() <= R / np.cos(np.pi / spec.n_azimuth) * (1 + 1e-9)
+    assert res.volume_m3 == pytest.approx(spec.volume_m3, rel=1e-7)
+
+
 def test_tail_is_an_exact_slope_over_the_rear_fraction():
     f, L = 0.25, 0.5
     spec = FreeformSpec(symmetry="axisymmetric", tail_fraction=f, **FAST)
@@ -224,6 +233,8 @@ def test_json_round_trip():
     ({"symmetry": "quad", "n_azimuth": 10}, "multiple of 4"),
     ({"tail_fraction": 1.0}, "tail_fraction"),
     ({"wings": 2}, "wings"),
+    ({"max_radius_m": 0.05}, "max_radius_m"),
+    ({"max_radius_m": -0.1}, "max_radius_m"),
 ])
 def test_bad_spec_names_the_value(cfg, match):
     with pytest.raises(VleoInputError, match=match):

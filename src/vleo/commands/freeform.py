@@ -27,6 +27,8 @@ def add_parser(sub):
     p.add_argument("--symmetry", default="mirror", help="axisymmetric, quad, mirror (default) or none")
     p.add_argument("--n-polar", type=int, default=6, help="polar intervals per hemisphere (default 6: 15 deg)")
     p.add_argument("--n-azimuth", type=int, default=16, help="normals per ring (default 16)")
+    p.add_argument("--max-radius", type=float, default=None,
+                   help="lateral envelope: every side plane within this distance of the axis, m (default none)")
     p.add_argument("--tail", type=float, default=0.0, help="tail share of the length in %% (default 0: free rear)")
     p.add_argument("--tail-angle", type=float, default=paper.TAIL_ANGLE_DEG, help="deg (default 8)")
     g = p.add_mutually_exclusive_group()
@@ -59,7 +61,7 @@ def spec_from_args(args):
                         n_azimuth=args.n_azimuth, symmetry=args.symmetry, tail_fraction=args.tail / 100.0,
                         tail_angle_deg=args.tail_angle, payload=payload, chi_max_deg=args.chi_max,
                         sideslip_max_deg=args.sideslip_max, n_attitudes=args.n_attitudes, starts=args.starts,
-                        seed=args.seed)
+                        seed=args.seed, max_radius_m=args.max_radius)
 
 
 def run(args) -> int:

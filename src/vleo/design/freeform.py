@@ -62,6 +62,7 @@ class FreeformSpec:
     n_attitudes: int = 5  # samples per averaged angle
     starts: int = 3
     seed: int = 0
+    max_radius_m: float | None = None  # lateral envelope: every side plane within this distance of the axis
 
     def __post_init__(self):
         self.validate()
@@ -115,6 +116,12 @@ class FreeformSpec:
         number("n_attitudes", 1, 100, integer=True)
         number("starts", 1, 100, integer=True)
         number("seed", 0, None, integer=True)
+        if self.max_radius_m is not None:
+            number("max_radius_m", 0.0, None, lo_open=True)
+            if self.length_m is not None and np.pi * self.max_radius_m ** 2 * self.length_m <= self.volume_m3:
+                raise VleoInputError(f"freeform max_radius_m = {self.max_radius_m:g} m: the cylinder of that "
+                                     f"radius and length {self.length_m:g} m holds less than the volume "
+                                     f"{self.volume_m3:g} m^3")
         if self.tail_fraction > 0 and self.length_m is None:
             raise VleoInputError("a freeform tail needs a length (length_m), got length_m = None")
         self.payload_kind()  # checks the payload
@@ -254,6 +261,12 @@ def build_problem(spec: FreeformSpec) -> Problem:
             r = row([(k, 1.0), (i_base, -0.5 * normals[k, 0])])
         ineq.append(r)
         bin_.append(sup[k])
+    if spec.max_radius_m is not None:
+        # lateral envelope: P lies in every half-space, so h_side <= R puts it inside the side-ring prism of
+        # inradius R (a cylinder of radius R / cos(180 deg / n_azimuth) at most)
+        for k in np.nonzero(np.abs(pol - 90.0) < 1e-9)[0]:
+            ineq.append(row([(k, -1.0)]))
+            bin_.append(-spec.max_radius_m)
     if tail:
         L = spec.length_m
         x0 = (1.0 - spec.tail_fraction) * L
