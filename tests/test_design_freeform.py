@@ -212,6 +212,14 @@ def test_tail_is_an_exact_slope_over_the_rear_fraction():
     assert P.volume_m3 == pytest.approx(spec.volume_m3, rel=1e-7)
 
 
+def test_payload_that_fits_v_and_l_but_not_the_tail_is_reported():
+    """A 0.45 m box of 3.6 dm^3 fits L and V, but not inside a 75 % 8-degree tail of 4 dm^3: no start ends
+    feasible, and the error names the values."""
+    spec = FreeformSpec(symmetry="quad", tail_fraction=0.75, payload={"box": [0.45, 0.09, 0.09]}, **FAST)
+    with pytest.raises(VleoInputError, match="no feasible free-form body.*0.75.*0.45"):
+        optimise(spec)
+
+
 def test_json_round_trip():
     res = optimise(FreeformSpec(symmetry="axisymmetric", **FAST))
     d = json.loads(json.dumps(res.to_json()))
