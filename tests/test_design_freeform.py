@@ -183,6 +183,15 @@ def test_payload_box_fits_inside_optimum():
     assert res.volume_m3 == pytest.approx(spec.volume_m3, rel=1e-7)
 
 
+def test_max_radius_envelope_holds():
+    R = 0.055
+    spec = FreeformSpec(symmetry="mirror", max_radius_m=R, **FAST)
+    res = optimise(spec, surface=Surface(0.2, 0.2))
+    r = np.hypot(res.polytope().vertices[:, 1], res.polytope().vertices[:, 2])
+    assert r.max() <= R / np.cos(np.pi / spec.n_azimuth) * (1 + 1e-9)
+    assert res.volume_m3 == pytest.approx(spec.volume_m3, rel=1e-7)
+
+
 def test_tail_is_an_exact_slope_over_the_rear_fraction():
     f, L = 0.25, 0.5
     spec = FreeformSpec(symmetry="axisymmetric", tail_fraction=f, **FAST)
@@ -201,6 +210,14 @@ def test_tail_is_an_exact_slope_over_the_rear_fraction():
             assert prob.polar_deg[k] == pytest.approx(90 + spec.tail_angle_deg)
             assert xs.min() >= x0 - tol and xs.max() == pytest.approx(L)
     assert P.volume_m3 == pytest.approx(spec.volume_m3, rel=1e-7)
+
+
+def test_payload_that_fits_v_and_l_but_not_the_tail_is_reported():
+    """A 0.45 m box of 3.6 dm^3 fits L and V, but not inside a 75 % 8-degree tail of 4 dm^3: no start ends
+    feasible, and the error names the values."""
+    spec = FreeformSpec(symmetry="quad", tail_fraction=0.75, payload={"box": [0.45, 0.09, 0.09]}, **FAST)
+    with pytest.raises(VleoInputError, match="no feasible free-form body.*0.75.*0.45"):
+        optimise(spec)
 
 
 def test_json_round_trip():
@@ -224,6 +241,8 @@ def test_json_round_trip():
     ({"symmetry": "quad", "n_azimuth": 10}, "multiple of 4"),
     ({"tail_fraction": 1.0}, "tail_fraction"),
     ({"wings": 2}, "wings"),
+    ({"max_radius_m": 0.05}, "max_radius_m"),
+    ({"max_radius_m": -0.1}, "max_radius_m"),
 ])
 def test_bad_spec_names_the_value(cfg, match):
     with pytest.raises(VleoInputError, match=match):
