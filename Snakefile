@@ -41,6 +41,8 @@ include: "workflow/rules/stability.smk"
 include: "workflow/rules/appendages_functions.smk"
 include: "workflow/rules/appendages.smk"
 include: "workflow/rules/decay.smk"
+include: "workflow/rules/freeform_functions.smk"
+include: "workflow/rules/freeform.smk"
 
 
 report: "workflow/report/workflow.rst"
@@ -62,6 +64,9 @@ localrules:
     cll_ranking,
     app_tables,
     app_figures,
+    freeform_table,
+    freeform_views,
+    freeform_resolution,
 
 
 rule all:
@@ -81,3 +86,4 @@ rule all:
         rules.stability_table.output,
         app_targets(),
         DECAY_TARGETS,
+        freeform_targets(),
