@@ -119,14 +119,14 @@ freeform:                        # beyond the paper: free-form convex 3D bodies 
   tails: [0]                     # % of L at tail_angle_deg; 0: no imposed tail
   tail_angle_deg: 8.0
   symmetry: quad                 # axisymmetric | quad | mirror | none
-  n_polar: 6
-  n_azimuth: 16
+  n_polar: 18
+  n_azimuth: 8
   payload: null                  # or {box: [lx, ly, lz]} / {cylinder: [length, radius]}, m
   chi_max_deg: 0.0
   sideslip_max_deg: 0.0
   n_attitudes: 1
   starts: 3
   seed: 0
-  resolutions: [[4, 8], [6, 16], [8, 24]]
+  resolutions: [[6, 8], [12, 8], [18, 8]]
   resolution_surfaces: [0.95, 0.20]
   resolution_symmetries: [axisymmetric, quad]

@@ -283,3 +283,21 @@ def test_cli_bad_input_exit_2_no_output(tmp_path, capsys, args, match):
     assert rc == 2
     assert match in capsys.readouterr().err
     assert list(tmp_path.iterdir()) == []
+
+
+def test_same_optimum_whatever_the_blas_thread_count():
+    """SLSQP runs under threadpool_limits(1): an optimisation started with 1 or 2 BLAS threads in the
+    environment ends at bitwise the same support values (same seed, same numbers)."""
+    import subprocess
+    import sys
+
+    code = ("import numpy as np; from vleo.design.freeform import FreeformSpec, optimise_freeform; "
+            "from vleo.physics.atmosphere import Atmosphere; from vleo.physics.surface import Surface; "
+            "r = optimise_freeform(FreeformSpec(symmetry='none', n_polar=3, n_azimuth=8, starts=1), "
+            "Atmosphere.paper_350km(), Surface(0.95, 0.95), revolved_start=False); print(r.h.tobytes().hex())")
+    outs = []
+    for n in ("1", "2"):
+        env = {**__import__("os").environ, "OPENBLAS_NUM_THREADS": n, "OMP_NUM_THREADS": n}
+        outs.append(subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
+                                   check=True).stdout.strip())
+    assert outs[0] == outs[1]

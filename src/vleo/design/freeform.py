@@ -19,6 +19,7 @@ from dataclasses import asdict, dataclass, field, fields
 
 import numpy as np
 from scipy.optimize import brentq, minimize
+from threadpoolctl import threadpool_limits
 
 from vleo import paper
 from vleo.design.freeform_geometry import SYMMETRIES, normal_set, polytope, polytope_mesh, symmetry_groups
@@ -527,8 +528,9 @@ def _solve(prob, ev, z0, scale, maxiter):
         cons.append({"type": "eq", "fun": lambda x: (mv(Aeq, x) - prob.b_eq) / scale, "jac": lambda x: Aeq / scale})
     if len(prob.b_in):
         cons.append({"type": "ineq", "fun": lambda x: (mv(Ain, x) - prob.b_in) / scale, "jac": lambda x: Ain / scale})
-    return minimize(ev.drag, z0 / scale, jac=ev.drag_grad, constraints=cons, method="SLSQP",
-                    options={"maxiter": maxiter, "ftol": 1e-12})
+    with threadpool_limits(limits=1):  # SLSQP's LAPACK on one thread: same numbers whatever the BLAS threads
+        return minimize(ev.drag, z0 / scale, jac=ev.drag_grad, constraints=cons, method="SLSQP",
+                        options={"maxiter": maxiter, "ftol": 1e-12})
 
 
 def _reactivate(prob: Problem, z, scale):
