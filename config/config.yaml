@@ -120,13 +120,13 @@ freeform:                        # beyond the paper: free-form convex 3D bodies 
   tail_angle_deg: 8.0
   symmetry: quad                 # axisymmetric | quad | mirror | none
   n_polar: 18
-  n_azimuth: 8
+  n_azimuth: 12
   payload: null                  # or {box: [lx, ly, lz]} / {cylinder: [length, radius]}, m
   chi_max_deg: 0.0
   sideslip_max_deg: 0.0
   n_attitudes: 1
   starts: 3
   seed: 0
-  resolutions: [[6, 8], [12, 8], [18, 8]]
+  resolutions: [[6, 8], [12, 8], [18, 12]]
   resolution_surfaces: [0.95, 0.20]
   resolution_symmetries: [axisymmetric, quad]

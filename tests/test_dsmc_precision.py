@@ -25,3 +25,25 @@ def test_run_reaches_target_within_estimate_scatter():
     assert budget["chosen_particles"] > budget["pilot_particles"]
     assert res.n_particles <= budget["chosen_particles"]
     assert res.cd_stderr / res.cd < 1.5 * 0.004
+
+
+def test_final_run_that_misses_the_target_is_rebudgeted(monkeypatch):
+    # Budget logic alone (the DSMC replaced by its error law): a heavy-tailed case whose pilot shows half its
+    # true spread. The first final run then misses the target by 2x; one re-budget from that run reaches it.
+    import types
+
+    import vleo.dsmc.precision as precision
+
+    calls = []
+
+    def fake_run(mesh, atm, surface, n, **kw):
+        spread = 0.5 if not calls else 1.0  # relative error x sqrt(N): the pilot underestimates it
+        calls.append(n)
+        return types.SimpleNamespace(cd=2.0, cd_stderr=2.0 * spread / n ** 0.5, n_particles=n, wall_s=0.0)
+
+    monkeypatch.setattr(precision, "run_dsmc", fake_run)
+    res, budget = precision.run_dsmc_to_precision(None, None, None, target_rel=1e-3, n_pilot=10_000,
+                                                  n_min=1_000, n_max=10**8)
+    assert calls == [10_000, 250_000, 1_000_000]
+    assert budget["refinements"] == 1
+    assert res.cd_stderr / res.cd == 1e-3

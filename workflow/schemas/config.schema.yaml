@@ -652,7 +652,7 @@ properties:
         type: integer
         minimum: 4
         maximum: 128
-        default: 8
+        default: 12
         description: "face normals per ring around the flow axis (`quad`: a multiple of 4, `mirror`: even)"
       payload:
         description: "optional payload envelope that must fit inside every free-form body, centred on the flow axis: `null` (none), `{box: [lx, ly, lz]}` or `{cylinder: [length, radius]}`, metres (lx, length along the flow); an envelope that cannot fit in a convex body of `body.length_m` and `body.volume_m3` stops Snakemake before any job"
@@ -706,7 +706,7 @@ properties:
           items: {type: integer, minimum: 2, maximum: 128}
           minItems: 2
           maxItems: 2
-        default: [[6, 8], [12, 8], [18, 8]]
+        default: [[6, 8], [12, 8], [18, 12]]
         description: "resolution study, `[n_polar, n_azimuth]` per level: the optimum at each level, symmetry of `resolution_symmetries` and surface of `resolution_surfaces` (panel model only, no DSMC), `results/tables/freeform_resolution.{csv,md}`"
       resolution_surfaces:
         type: array

@@ -9,6 +9,9 @@ import math
 from vleo.dsmc.api import DsmcResult, run_dsmc
 from vleo.errors import VleoInputError
 
+MAX_REFINEMENTS = 2  # re-budgets after the final run, when it misses the target (see below)
+REFINE_ABOVE = 1.15  # ... by more than this factor (above the ~13 % scatter of a 32-batch error estimate)
+
 
 def particles_for_target(rel_pilot: float, n_pilot: int, target_rel: float, n_min: int, n_max: int) -> int:
     """Smallest N whose expected relative error is `target_rel`, clipped to [n_min, n_max]."""
@@ -28,7 +31,20 @@ def run_dsmc_to_precision(mesh, atm, surface, target_rel: float, n_pilot: int, n
     rel = pilot.cd_stderr / abs(pilot.cd) if pilot.cd else float("inf")
     n = particles_for_target(rel, pilot.n_particles, target_rel, n_min, n_max)
     final = pilot if n <= pilot.n_particles else run_dsmc(mesh, atm, surface, n, **kwargs)
+    # A heavy-tailed case (the fully specular rings: rare, large contributions) can look calmer in the
+    # pilot than it is. If the final error bar misses the target by more than the batch estimate's own
+    # scatter (~13 % for 32 batches), re-budget from the final run (a fresh seeded run, so deterministic).
+    refinements = 0
+    while refinements < MAX_REFINEMENTS and n < n_max and final.cd:
+        rel_final = final.cd_stderr / abs(final.cd)
+        if rel_final <= REFINE_ABOVE * target_rel:
+            break
+        n = particles_for_target(rel_final, final.n_particles, target_rel, n_min, n_max)
+        if n <= final.n_particles:
+            break
+        final = run_dsmc(mesh, atm, surface, n, **kwargs)
+        refinements += 1
     budget = {"target_cd_rel_stderr": target_rel, "pilot_particles": pilot.n_particles,
               "pilot_cd_rel_stderr": rel, "chosen_particles": n, "min_particles": n_min, "max_particles": n_max,
-              "cap_reached": n >= n_max, "pilot_wall_s": pilot.wall_s}
+              "cap_reached": n >= n_max, "pilot_wall_s": pilot.wall_s, "refinements": refinements}
     return final, budget
