@@ -11,7 +11,7 @@ import pytest
 import yaml
 from snakemake.utils import validate
 
-from vleo.study.grid import study_cases
+from vleo.study.grid import freeform_cases, study_cases
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
@@ -244,8 +244,11 @@ def test_nothing_left_to_do_and_config_change_reruns_only_dependents(workdir):
     jobs = dict(line.split()[:2] for line in out.splitlines()
                 if len(line.split()) == 2 and line.split()[1].isdigit() and not line.startswith("total"))
     cfg = _merged_config()
-    assert int(jobs.get("lifetime", 0)) == len(study_cases(cfg["grid"], cfg["better_designs"])), out[-3000:]
-    assert not {"dsmc", "dsmc_field", "optimise_profile", "mesh_optimised", "mesh_ring", "mesh_reference"} & set(jobs)
+    # every lifetime record reruns: the study's cases and the free-form bodies' (same lifetime rule)
+    n_lifetimes = len(study_cases(cfg["grid"], cfg["better_designs"])) + len(freeform_cases(cfg["freeform"]))
+    assert int(jobs.get("lifetime", 0)) == n_lifetimes, out[-3000:]
+    assert not {"dsmc", "dsmc_field", "mesh_optimised", "mesh_ring", "mesh_reference", "optimise_freeform",
+                "mesh_freeform"} & set(jobs)
 
 
 def test_single_case_rebuilds_alone(workdir):
