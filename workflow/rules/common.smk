@@ -54,7 +54,8 @@ def shape_figure_pngs():
             f"{RESULTS}/figures/shapes_t{t}_s{d}.png",
             caption="../report/figure_shapes.rst",
             category="Figures",
-            labels={"figure": "3D shapes", "tail %": t, "alpha_T = g": d},
+            # label values as strings: the report's menu does not render a category with numbers in it
+            labels={"figure": "3D shapes", "tail %": str(t), "alpha_T = g": d},
         )
         for t, d in SHAPE_FIGURES
     ]
