@@ -70,6 +70,16 @@ def parse_point(text: str, name: str) -> np.ndarray:
     return p
 
 
+def add_panel_options(p) -> None:
+    """Free stream, references and shading of the panel-model commands (vleo aero, vleo stability)."""
+    p.add_argument("--atmosphere", default=None, help="atmosphere JSON (as written by `vleo atmosphere --out`)")
+    p.add_argument("--species", default=None, help="comma-separated subset of the species, e.g. O,N2")
+    p.add_argument("--wall-temperature", type=float, default=300.0, help="wall temperature, K")
+    p.add_argument("--a-ref", type=float, default=None, help="reference area, m^2 (default: frontal area along x)")
+    p.add_argument("--l-ref", type=float, default=None, help="reference length, m (default: body length along x)")
+    p.add_argument("--shading", default="auto", help="auto (ray-cast unless convex), on or off")
+
+
 def add_parser(sub):
     p = sub.add_parser("aero", help="attitude database (forces, moments, coefficients) from the exact panel model")
     p.add_argument("mesh", help="closed triangle mesh in metres (STL, OBJ, PLY), nose at x = 0, flow along +x")
@@ -82,12 +92,7 @@ def add_parser(sub):
     p.add_argument("--model", default=None,
                    help="piclas (exact DSMC Maxwell wall; default with --wall-model maxwell), maxwell or appendix_b "
                         "(Sentman variants), cll (exact CLL wall; default and only choice with --wall-model cll)")
-    p.add_argument("--atmosphere", default=None, help="atmosphere JSON (as written by `vleo atmosphere --out`)")
-    p.add_argument("--species", default=None, help="comma-separated subset of the species, e.g. O,N2")
-    p.add_argument("--wall-temperature", type=float, default=300.0, help="wall temperature, K")
-    p.add_argument("--a-ref", type=float, default=None, help="reference area, m^2 (default: frontal area along x)")
-    p.add_argument("--l-ref", type=float, default=None, help="reference length, m (default: body length along x)")
-    p.add_argument("--shading", default="auto", help="auto (ray-cast unless convex), on or off")
+    add_panel_options(p)
     p.add_argument("--shading-samples", type=int, default=1, help="shading sample points per panel edge")
     p.add_argument("--png", action="store_true", help="also write OUT.png: C_D and C_pitch over the attitudes")
     p.add_argument("--out", required=True, help="DB.csv (a DB.json sidecar is written beside it)")

@@ -33,12 +33,9 @@ def add_parser(sub):
                    help="centre of mass as an offset along +x from the volume centroid, %% of L (e.g. -10)")
     p.add_argument("--range", default="15", help="C_m(chi), C_n(beta) over -RANGE..RANGE degrees (default 15)")
     p.add_argument("--step", default="1", help="step of those curves, degrees (default 1)")
-    p.add_argument("--atmosphere", default=None, help="atmosphere JSON (as written by `vleo atmosphere --out`)")
-    p.add_argument("--species", default=None, help="comma-separated subset of the species, e.g. O,N2")
-    p.add_argument("--wall-temperature", type=float, default=300.0, help="wall temperature, K")
-    p.add_argument("--a-ref", type=float, default=None, help="reference area, m^2 (default: frontal area along x)")
-    p.add_argument("--l-ref", type=float, default=None, help="reference length, m (default: body length along x)")
-    p.add_argument("--shading", default="auto", help="auto (ray-cast unless convex), on or off")
+    from vleo.commands.aero import add_panel_options
+
+    add_panel_options(p)
     p.add_argument("--out", required=True, help="SUMMARY.json; the curves go to SUMMARY.csv beside it")
     p._negative_number_matcher = re.compile(r"^-\.?\d")  # `--cg-offset -10`, `--cg -0.1,0,0`
     p.set_defaults(func=run)
