@@ -58,7 +58,7 @@ dsmc:
   # Each case runs until its C_d error bar reaches the target: a pilot run estimates the error, which falls
   # as 1/sqrt(N), and sets N within [min_particles, max_particles]. 0 = fixed budgets (`particles`).
   target_cd_rel_stderr: 0.0015
-  pilot_particles: 100000
+  pilot_particles: 400000
   min_particles: 400000
   max_particles: 20000000
   particles:                       # fixed budgets per case and group, used when target_cd_rel_stderr is 0

@@ -132,7 +132,7 @@ def test_cross_checks_accept_the_shipped_configs():
     (("grid", "ring_surfaces"), [0.205], "grid.ring_surfaces[0] = 0.205"),
     (("grid", "aoa_surface"), 0.951, "grid.aoa_surface"),
     (("dsmc", "pilot_particles"), 30_000_000, "dsmc.pilot_particles"),
-    (("dsmc", "batches"), 4096, "dsmc.pilot_particles = 100000 is below"),
+    (("dsmc", "pilot_particles"), 1200, "dsmc.pilot_particles = 1200 is below"),
     (("atmosphere", "msis"), {"f107": 1e6}, "atmosphere.msis.f107"),
 ])
 def test_cross_checks_name_the_key(path, value, needle):

@@ -232,8 +232,8 @@ properties:
       pilot_particles:
         type: integer
         minimum: 1000
-        default: 100000
-        description: particles of the pilot run
+        default: 400000
+        description: "particles of the pilot run; a case whose pilot already meets the target keeps the pilot as its result, so with `pilot_particles` = `min_particles` such a case costs one run, not two (docs/speed.md)"
       min_particles:
         type: integer
         minimum: 1000
