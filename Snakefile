@@ -81,7 +81,7 @@ rule all:
         figure_targets(),
         field_targets(),
         custom_targets(),
-        rules.cll_ranking.output,
+        cll_targets(),
         aero_targets(),
         rules.stability_table.output,
         app_targets(),

@@ -1,5 +1,6 @@
 """The config schema: defaults filled, typos and out-of-range values rejected before any job runs."""
 import copy
+import re
 from pathlib import Path
 
 import pytest
@@ -145,3 +146,27 @@ def test_cross_checks_name_the_key(path, value, needle):
     node[path[-1]] = value
     validate(cfg, SCHEMA)
     assert any(needle in e for e in check_config(cfg)), check_config(cfg)
+
+
+BEYOND_THE_PAPER_RULES = {"dsmc_cll", "cll_equivalent", "cll_ranking", "app_dsmc", "mesh_appendage", "app_tables",
+                          "optimise_freeform", "mesh_freeform", "freeform_table", "decay_lifetimes"}
+
+
+def test_paper_overlay_plans_the_papers_study_only(dry_workdir):
+    """config/paper.yaml (the paper's study alone, docs/speed.md) switches every beyond-the-paper DSMC part off
+    and keeps the paper's grid: the planned jobs hold no CLL, appendage, free-form or decay job, and one dsmc
+    and one lifetime job per case of the grid."""
+    import subprocess
+    import sys
+
+    res = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--configfile", "config/paper.yaml"],
+                         cwd=dry_workdir, capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, (res.stdout + res.stderr)[-2000:]
+    table = res.stdout.split("Job stats:")[1].split("\n\n")[0]
+    counts = {m.group(1): int(m.group(2)) for m in re.finditer(r"^(\w+)\s+(\d+)$", table, re.M)}
+    assert not BEYOND_THE_PAPER_RULES & set(counts), counts
+    assert counts["dsmc"] == counts["lifetime"] > 0, counts
+    cfg = _config()
+    grid = cfg["grid"]
+    designs = len(grid["shapes"]) * len(grid["tails"]) * len(grid["surfaces"])
+    assert counts["mesh_optimised"] == designs, counts

@@ -25,3 +25,8 @@ def _cll_ranking_inputs(wildcards):
         cll=[f"{RESULTS}/dsmc_cll/{b}/s{s}_aoa0.json" for s, b in _cll_cases()],
         walls=[f"{RESULTS}/cll/equivalent_s{fmt_surface(s)}.json" for s in CLL["surfaces"]],
     )
+
+
+def cll_targets():
+    """The CLL section's table, or nothing with cll.enabled false."""
+    return rules.cll_ranking.output if CLL["enabled"] else []

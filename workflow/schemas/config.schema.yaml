@@ -355,6 +355,10 @@ properties:
     additionalProperties: false
     description: "beyond the paper: the Cercignani–Lampis–Lord wall (docs/cll.md). For each Maxwell surface α_T = g = s listed, the CLL wall that gives the reference body the same DSMC drag is solved (α_n at the given σ_t, exact CLL panel model on the reference mesh), the reference and the paper-objective designs of that surface are flown with it, and `results/tables/cll_ranking.{csv,md}` compares their Δt_L and ranking under both walls"
     properties:
+      enabled:
+        type: boolean
+        default: true
+        description: "false: no CLL section (no `cll_equivalent`, `dsmc_cll` or `cll_ranking` jobs), e.g. to run the paper's study alone (docs/speed.md)"
       surfaces:
         type: array
         items: {$ref: "#/$defs/unit_interval"}

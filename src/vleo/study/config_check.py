@@ -85,8 +85,8 @@ def check_config(config: dict) -> list[str]:
     errors += _freeform_errors(config.get("freeform"), config.get("body", {}))
     cll = config.get("cll", {})
     for key in ("surfaces", "shapes", "tails"):
-        if key in cll and len(cll[key]) == 0:
-            errors.append(f"cll.{key} is empty: list at least one value")
+        if key in cll and len(cll[key]) == 0 and cll.get("enabled", True):
+            errors.append(f"cll.{key} is empty: list at least one value (or set cll.enabled: false)")
     for i, v in enumerate(cll.get("surfaces", [])):
         if not _surface_ok(v):
             errors.append(f"cll.surfaces[{i}] = {_fmt(v)} has more than two decimals: use a multiple of 0.01 "
