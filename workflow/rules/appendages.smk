@@ -49,6 +49,9 @@ rule app_dsmc:
     params:
         particles=APP["particles"],
         seeds=APP["seeds"],
+        variance_reduction=APP["variance_reduction"],
+        base_particles_share=APP["base_particles_share"],
+        base_variance_reduction=APP["base_variance_reduction"],
         seed=config["dsmc"]["seed"],
         batches=config["dsmc"]["batches"],
         wall_temperature_K=config["body"]["wall_temperature_K"],

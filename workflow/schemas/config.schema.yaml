@@ -590,6 +590,24 @@ properties:
         maximum: 64
         default: 4
         description: independent runs for the per-part drag error bars (the DSMC's per-triangle tally has no per-batch values)
+      base_variance_reduction:
+        type: array
+        items: {type: string, enum: [wall, strata]}
+        uniqueItems: true
+        default: [wall, strata]
+        description: "variance reduction of the bare base body's run of each appendage case (the drag cost's reference; a convex body, where both techniques gain 2.4-9x in variance per particle); [] = the plain estimator"
+      base_particles_share:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.5
+        description: "the bare base body's run (drag cost) uses `appendages.particles` times this share; with `base_variance_reduction` the convex base body reaches the plain estimator's error bar with 2.4-9x fewer particles (docs/appendages.md, Variance reduction); 1.0 with [] gives the study before variance reduction"
+      variance_reduction:
+        type: array
+        items: {type: string, enum: [wall, strata]}
+        uniqueItems: true
+        default: []
+        description: "unbiased variance reduction of the DSMC runs of an appendage case on its appendage mesh (all reflections, first hits only, per-part seeds; `run_dsmc(variance_reduction=...)`, docs/dsmc.md and docs/appendages.md): `wall` = the Rao-Blackwellised Maxwell-wall tally, `strata` = pilot + Neyman-allocated strata (the first-hit run reuses the full run's strata, so the pair stays paired); [] = the plain estimator. Default [] because on these non-convex meshes the gain is mixed (measured: [wall, strata] needs 2.4x fewer particles for the sweep's largest C_d error bar, but raises the C_d error bar of two-wing at cant 0 up to 2x in variance, the multiple-reflection share's up to 2.8x and, from 4 seeds, the fins' per-part drag 2-5x; `wall` alone 1.0-1.3x)"
       margin_aoa_deg:
         type: number
         exclusiveMinimum: 0

@@ -280,11 +280,13 @@ def _trace(work, inj, gas, wall, bvh, tallies, field, profile, threads, progress
     return time.perf_counter() - t_trace, used_threads
 
 
-def _stratify(tm, box, flux, inj, gas, wall, bvh, work, u, moment_point, n_particles, threads, mesh_convex):
+def _stratify(tm, box, flux, inj, gas, wall, bvh, work, u, moment_point, n_particles, threads, mesh_convex,
+              pilot_max_reflections=None):
     """The Injection of the stratified allocation (vleo.dsmc.variance): a pilot run with its own seed and
     proportional counts over the species x face x cell strata measures each stratum's spread of the drag
     contribution; the run's counts follow (Neyman, mixed with proportional). Speed bands only on non-convex
-    meshes (vr_mod.bands_for). Returns (Injection, facts)."""
+    meshes (vr_mod.bands_for). pilot_max_reflections: the pilot's reflection cap (None: the run's).
+    Returns (Injection, facts)."""
     bands = vr_mod.bands_for(mesh_convex)
     n_groups = len(inj.grp_species) * (len(bands) - 1)
     n_pilot = vr_mod.pilot_particles(n_particles)
@@ -300,6 +302,8 @@ def _stratify(tm, box, flux, inj, gas, wall, bvh, work, u, moment_point, n_parti
     n_slots = _n_slots(pb, len(tm.faces))
     p_work = work._replace(seed=np.uint64(int(work.seed) ^ vr_mod.PILOT_SEED_XOR), n_per_batch=n_pilot // pb,
                            n_batches=pb, n_slots=n_slots)
+    if pilot_max_reflections is not None:
+        p_work = p_work._replace(max_reflections=int(pilot_max_reflections))
     p_tallies, p_field, p_profile, _ = _allocate_tallies(tm, box, u, moment_point, None, 1, pb, len(gas.masses),
                                                          n_slots, len(strata))
     _trace(p_work, p_inj, gas, wall, bvh, p_tallies, p_field, p_profile, threads, False)
@@ -404,7 +408,8 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface | CllSurface | None, n_part
              max_reflections: int = DEFAULT_MAX_REFLECTIONS, inject_faces: str = "all",
              bvh: Bvh | None = None, profile_bins: int = 50, convex_shortcut: bool = True,
              sideslip_deg: float = 0.0, wall_model: str | None = None, alpha_n: float | None = None,
-             sigma_t: float | None = None, variance_reduction=None) -> DsmcResult:
+             sigma_t: float | None = None, variance_reduction=None,
+             pilot_max_reflections: int | None = None) -> DsmcResult:
     """Collisionless DSMC of `mesh` (trimesh.Trimesh, (vertices, faces) or a path) in the free stream `atm`
     with the wall `surface`: a `Surface(alpha_t, g)` (PICLas Maxwell wall) or a `CllSurface(alpha_n,
     sigma_t)` (Cercignani-Lampis-Lord, docs/cll.md). Equivalently wall_model="cll" with alpha_n, sigma_t
@@ -419,6 +424,10 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface | CllSurface | None, n_part
     variance_reduction: None / () (default: the plain estimator) or techniques of vleo.dsmc.variance,
         "wall" (Rao-Blackwellised wall tally, Maxwell wall) and "strata" (pilot + Neyman allocation over
         species x face x face cells); a list or a comma-separated string. Unbiased; different numbers.
+    pilot_max_reflections: reflection cap of the strata's pilot (None: `max_reflections`). A first-hit-only
+        run (max_reflections=1) given the cap of a full run with the same seed gets the same strata counts,
+        hence the same particles and first hits as that run (paired runs, vleo.study.parts). The counts
+        stay fixed before the run, so the estimate stays unbiased.
     """
     t_start = time.perf_counter()
     surface = _resolve_surface(surface, wall_model, alpha_n, sigma_t)
@@ -453,8 +462,10 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface | CllSurface | None, n_part
                 "wall" in techniques)
     vr_facts = {"techniques": list(techniques)}
     if "strata" in techniques:
+        if pilot_max_reflections is not None and int(pilot_max_reflections) < 1:
+            raise VleoInputError(f"pilot_max_reflections must be >= 1, got {pilot_max_reflections!r}")
         inj, facts = _stratify(tm, box, flux, inj, gas, wall, bvh, work, u, moment_point, n_per_batch * batches,
-                               threads, mesh_convex)
+                               threads, mesh_convex, pilot_max_reflections)
         vr_facts |= facts
     tallies, field_rec, profile_rec, prof_edges = _allocate_tallies(tm, box, u, moment_point, field, profile_bins,
                                                                     batches, len(atm.species), n_slots,

@@ -82,21 +82,37 @@ def panel(mesh, atm, surface, aoa_deg: float = 0.0):
     return panel_loads(mesh, atm, surface, aoa_deg=aoa_deg, model="piclas", shading="on")
 
 
+def _with_vr(kw: dict, vr: tuple) -> dict:
+    """run_dsmc keywords with the techniques `vr` (none: no keyword, so a plain run is called as before)."""
+    kw = {k: v for k, v in kw.items() if k != "variance_reduction"}
+    return kw | {"variance_reduction": vr} if vr else kw
+
+
 def run_case(mesh, face_part, names, atm, surface, aoa_deg: float, n_particles: int, n_seeds: int, seed: int,
              batches: int, threads: int, a_ref_m2: float, base_mesh=None, base_a_ref_m2: float | None = None,
-             run=None) -> dict:
+             run=None, variance_reduction=None, base_particles: int | None = None,
+             base_variance_reduction=None) -> dict:
     """One appendage case: DSMC total drag, first-hit-only DSMC (paired, same particles) and the panel
     model (first hits, no noise), per-part drag from `n_seeds` independent runs, bare-body drag.
 
     Error bars: drag and the multiple-reflection drag from the batches of one paired run (n_particles);
     per-part drag from the n_seeds runs (n_particles // n_seeds each); panel-model quantities are exact,
-    so DSMC - panel carries the DSMC's error bar only."""
+    so DSMC - panel carries the DSMC's error bar only.
+
+    variance_reduction: techniques of vleo.dsmc.variance for every DSMC run of the case (None / (): the
+    plain estimator, numbers as before); unbiased for each run type (docs/appendages.md, Variance reduction).
+    base_particles, base_variance_reduction: particles and techniques of the bare base body's run (None: as
+    the case's); with both techniques the convex base body needs 2.4-9x fewer particles for the same error
+    bar, while stratifying the non-convex appendage meshes did not help (docs/appendages.md)."""
     from vleo.study.parts import multiple_reflection_share, part_breakdown, part_forces
 
     if run is None:
         from vleo.dsmc.api import run_dsmc as run
     t0 = time.perf_counter()
     kw = dict(batches=int(batches), threads=threads, a_ref_m2=float(a_ref_m2))
+    vr = tuple(variance_reduction or ())
+    if vr:  # only then, so that a plain case calls `run` exactly as before
+        kw["variance_reduction"] = vr
     fp = np.asarray(face_part, np.int64)
     cache = {}
 
@@ -155,10 +171,12 @@ def run_case(mesh, face_part, names, atm, surface, aoa_deg: float, n_particles: 
         row[f"drag_panel_{kind}_N"] = float(panel_part[idx].sum()) if idx else 0.0
         row[f"mr_drag_{kind}_N"] = float(np.asarray(mr["part_mr_drag_N"])[idx].sum()) if idx else 0.0
     if base_mesh is not None:
-        base = run(base_mesh, atm, surface, int(n_particles), seed=int(seed) + 2000, aoa_deg=float(aoa_deg),
-                   batches=int(batches), threads=threads, a_ref_m2=float(base_a_ref_m2))
+        n_base = int(n_particles if base_particles is None else base_particles)
+        base = run(base_mesh, atm, surface, n_base, seed=int(seed) + 2000, aoa_deg=float(aoa_deg),
+                   **_with_vr(dict(kw, a_ref_m2=float(base_a_ref_m2)),
+                              vr if base_variance_reduction is None else tuple(base_variance_reduction)))
         row.update(drag_base_dsmc_N=float(base.drag_N), drag_base_dsmc_stderr_N=float(base.drag_stderr_N),
-                   drag_base_panel_N=float(panel(base_mesh, atm, surface, aoa_deg).drag_N))
+                   drag_base_panel_N=float(panel(base_mesh, atm, surface, aoa_deg).drag_N), n_base_particles=n_base)
         row["leaked_particles"] += int(base.leaked_particles)
         row["lost_particles"] += int(base.lost_particles)
     row["wall_s"] = time.perf_counter() - t0

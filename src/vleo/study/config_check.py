@@ -202,6 +202,12 @@ def _appendage_errors(app: dict | None, batches: int, length_m: float) -> list[s
     if app.get("fly") and app.get("particles", n_min) // max(int(app.get("seeds", 1)), 1) < n_min:
         errors.append(f"appendages.particles / appendages.seeds = {app['particles'] // app['seeds']} is below "
                       f"{n_min} (7 species x 6 injection faces x dsmc.batches): the per-part runs cannot start")
+    share = app.get("base_particles_share", 1.0)
+    if app.get("fly") and isinstance(share, (int, float)) and math.isfinite(share) \
+            and int(round(share * app.get("particles", n_min))) < n_min:
+        errors.append(f"appendages.base_particles_share = {share!r} leaves "
+                      f"{int(round(share * app['particles']))} particles for the bare base body, below {n_min} "
+                      f"(7 species x 6 injection faces x dsmc.batches): its run cannot start")
     return errors
 
 

@@ -1,0 +1,140 @@
+"""Variance reduction in the appendage cases (vleo.study.appendage_study.run_case(variance_reduction=...),
+docs/appendages.md "Variance reduction"): every run type stays unbiased, the first-hit run stays paired with
+the all-reflections run, the per-part sums still equal the total, and the numbers do not depend on the
+thread count. Tolerances: K standard errors of the Monte-Carlo estimate (batches or seeds)."""
+import numpy as np
+import pytest
+
+from vleo.dsmc.api import run_dsmc
+from vleo.geometry.bodies import MeshResolution
+from vleo.geometry.build import reference_body
+from vleo.physics.atmosphere import Atmosphere
+from vleo.physics.frames import flow_direction
+from vleo.physics.surface import Surface
+from vleo.study import appendage_study as app
+from vleo.study.parts import multiple_reflection_share, part_breakdown, part_forces
+
+VR = ("wall", "strata")
+K = 4.0  # batch error bars (16 batches): a 4-sigma miss of a correct estimator has odds ~1e-3
+WINGS = {"wings": {"span_m": 0.2, "chord_m": 0.1, "thickness_m": 0.002, "count": 2, "hinge_x_m": 0.4}}
+# enough particles for the strata (pilot of 10 %, >= 16 pilot particles and one per batch per stratum)
+N, BATCHES = 60000, 16
+
+
+@pytest.fixture(scope="module")
+def body():
+    return reference_body(resolution=MeshResolution(n_around=32, n_along=1))
+
+
+@pytest.fixture(scope="module")
+def wings(body):
+    return app.build_mesh(body[0], body[1], WINGS, 0)
+
+
+@pytest.fixture(scope="module")
+def atm():
+    return Atmosphere.paper_350km()
+
+
+def recording_run(store):
+    def run(mesh, atm, surface, n, **kw):
+        res = run_dsmc(mesh, atm, surface, n, **kw)
+        store.append((kw, res))
+        return res
+    return run
+
+
+@pytest.mark.parametrize("s", [0.2, 0.0])
+def test_first_hit_run_reuses_the_strata_and_stays_paired(wings, atm, s):
+    mesh, info = wings
+    runs = []
+    mr = multiple_reflection_share(mesh, atm, Surface(s, s, 300.0), N, seed=5, batches=BATCHES, threads=1,
+                                   a_ref_m2=info["a_ref_m2"], run=recording_run(runs), variance_reduction=VR)
+    (_, full), (kw_one, one) = runs
+    assert kw_one["max_reflections"] == 1 and kw_one["pilot_max_reflections"] == full.reflection_cap
+    fv, ov = full.to_dict()["variance_reduction"], one.to_dict()["variance_reduction"]
+    assert isinstance(fv["strata"], int) and fv["strata"] == ov["strata"]  # the strata were used, both runs
+    # same counts -> same particles -> the same first hits: the paired difference is far tighter than the
+    # difference of two independent runs would be
+    indep = np.hypot(mr["drag_stderr_N"], mr["single_hit_drag_stderr_N"])
+    assert mr["mr_drag_stderr_N"] < 0.5 * indep
+    # specular-ish walls: wings re-hit molecules that graze the body (as in the plain case)
+    assert mr["mr_drag_N"] > K * mr["mr_drag_stderr_N"]
+
+
+def test_first_hit_run_shares_the_full_runs_particles_only_with_the_shared_pilot(wings, atm):
+    """pilot_max_reflections: with the full run's cap in its pilot, the first-hit run injects the same
+    particles (a particle hits in one run iff it hits in the other: equal hit counts, exactly); with its own
+    pilot (cap 1) the strata counts, hence the particles, differ."""
+    mesh, info = wings
+    kw = dict(seed=5, batches=BATCHES, threads=1, a_ref_m2=info["a_ref_m2"], variance_reduction=VR)
+    s = Surface(0.0, 0.0, 300.0)
+    full = run_dsmc(mesh, atm, s, N, **kw)
+    own = run_dsmc(mesh, atm, s, N, max_reflections=1, **kw)
+    shared = run_dsmc(mesh, atm, s, N, max_reflections=1, pilot_max_reflections=full.reflection_cap, **kw)
+    assert shared.hits["hitting_fraction"] == full.hits["hitting_fraction"]
+    assert own.hits["hitting_fraction"] != full.hits["hitting_fraction"]
+    plain = [run_dsmc(mesh, atm, s, N, seed=5, batches=BATCHES, threads=1, a_ref_m2=info["a_ref_m2"],
+                      max_reflections=m) for m in (full.reflection_cap, 1)]
+    assert plain[0].hits["hitting_fraction"] == plain[1].hits["hitting_fraction"]  # as without VR
+
+
+@pytest.mark.parametrize("s, aoa", [(0.2, 4.0), (0.0, 0.0), (0.95, 4.0)])
+def test_first_hit_drag_with_vr_matches_the_exact_panel_model_on_a_convex_body(body, atm, s, aoa):
+    """On a convex body every hit is a first hit and nothing is shaded: the panel model is the exact
+    expectation of the first-hit drag, so the VR estimate must agree within K of its error bar."""
+    mesh, info = body
+    surf = Surface(s, s, 300.0)
+    mr = multiple_reflection_share(mesh, atm, surf, N, seed=9, aoa_deg=aoa, batches=BATCHES, threads=1,
+                                   a_ref_m2=info["a_ref_m2"], variance_reduction=VR)
+    exact = float(app.panel(mesh, atm, surf, aoa).drag_N)
+    assert abs(mr["single_hit_drag_N"] - exact) < K * mr["single_hit_drag_stderr_N"]
+    assert abs(mr["drag_N"] - exact) < K * mr["drag_stderr_N"]
+    assert mr["mr_drag_N"] == pytest.approx(0.0, abs=1e-12 * exact)  # convex: no re-hits, same particles
+
+
+def test_per_part_drag_with_vr_matches_the_exact_panel_model_per_part(body, atm):
+    """Per-part drag from independent seeds with VR on a convex body cut into nose / side / tail parts:
+    each part within K_SEEDS standard errors (8 seeds, Student t with 7 dof) of the panel model's per-part
+    drag, and the parts of every run sum to its total."""
+    k_seeds = 5.0  # P(|t_7| > 5) ~ 1.6e-3 per part
+    mesh, info = body
+    nx = mesh.face_normals[:, 0]
+    lab = np.where(nx < -0.5, 0, np.where(nx > 0.5, 2, 1))
+    surf = Surface(0.2, 0.2, 300.0)
+    pb = part_breakdown(mesh, lab, ["nose", "side", "tail"], atm, surf, 8 * 30000, n_seeds=8, seed=21,
+                        batches=BATCHES, threads=1, a_ref_m2=info["a_ref_m2"], aoa_deg=4.0, variance_reduction=VR)
+    pl = app.panel(mesh, atm, surf, 4.0)
+    exact = np.bincount(lab, weights=pl.panel_force_N @ flow_direction(4.0), minlength=3)
+    assert np.all(np.abs(pb.drag_N - exact) < k_seeds * pb.drag_stderr_N)
+    for r in pb.runs:
+        assert isinstance(r.to_dict()["variance_reduction"]["strata"], int)
+        assert part_forces(r, lab, 3)["drag_N"].sum() == pytest.approx(r.drag_N, rel=1e-10)
+
+
+def test_vr_case_parts_sum_to_the_total_and_agree_with_the_plain_case(wings, body, atm):
+    mesh, info = wings
+    args = (mesh, info["face_part"], info["part_names"], atm, Surface(0.2, 0.2, 300.0), 0.0, N, 4, 3, BATCHES, 1,
+            info["a_ref_m2"])
+    runs = []
+    vr = app.run_case(*args, base_mesh=body[0], base_a_ref_m2=body[1]["a_ref_m2"], variance_reduction=VR,
+                      run=recording_run(runs))
+    assert all(kw.get("variance_reduction") == VR for kw, _ in runs) and len(runs) == 2 + 4 + 1
+    for _, r in runs[:-1]:  # the per-triangle tally carries the same conditional means: parts sum to the total
+        assert part_forces(r, info["face_part"], 3)["drag_N"].sum() == pytest.approx(r.drag_N, rel=1e-10)
+    plain = app.run_case(*args, base_mesh=body[0], base_a_ref_m2=body[1]["a_ref_m2"])
+    assert vr["leaked_particles"] == 0 and vr["lost_particles"] == 0
+    for key in ("drag_dsmc_N", "drag_first_hit_dsmc_N", "drag_base_dsmc_N"):
+        err = np.hypot(vr[key.replace("_N", "_stderr_N")], plain[key.replace("_N", "_stderr_N")])
+        assert abs(vr[key] - plain[key]) < K * err, key
+    err = np.hypot(vr["multi_reflection_stderr_pct"], plain["multi_reflection_stderr_pct"])
+    assert abs(vr["multi_reflection_pct"] - plain["multi_reflection_pct"]) < K * err
+
+
+def test_vr_case_same_numbers_on_1_and_2_threads(wings, atm):
+    mesh, info = wings
+    rows = [app.run_case(mesh, info["face_part"], info["part_names"], atm, Surface(0.2, 0.2, 300.0), 4.0, N, 2, 3,
+                         BATCHES, t, info["a_ref_m2"], variance_reduction=VR) for t in (1, 2)]
+    for r in rows:
+        r.pop("wall_s")
+    assert rows[0] == rows[1]
