@@ -138,3 +138,18 @@ def test_vr_case_same_numbers_on_1_and_2_threads(wings, atm):
     for r in rows:
         r.pop("wall_s")
     assert rows[0] == rows[1]
+
+
+def test_config_check_names_a_base_share_too_small_to_run():
+    """appendages.base_particles_share * particles below 7 species x 6 faces x batches: the base run could
+    not start, so the config check stops Snakemake naming the key (before any job)."""
+    from pathlib import Path
+
+    import yaml
+
+    from vleo.study.config_check import _appendage_errors
+
+    app_cfg = yaml.safe_load((Path(__file__).parents[1] / "config" / "config.yaml").read_text())["appendages"]
+    assert _appendage_errors(app_cfg, 32, 0.5) == []
+    errors = _appendage_errors(dict(app_cfg, base_particles_share=0.001), 32, 0.5)
+    assert len(errors) == 1 and "appendages.base_particles_share" in errors[0] and "1000 particles" in errors[0]
