@@ -9,7 +9,7 @@ from vleo.dsmc.bvh import build_bvh, closest_hit
 
 
 @njit  # not cached: it inlines package kernels, and numba would not notice their changes
-def _cast(o, d, skip, nodes, first, count, tris, order, stack_size):
+def _cast(o, d, skip, nodes, links, tris, order, stack_size):
     n = o.shape[0]
     t = np.empty(n)
     tri = np.empty(n, np.int64)
@@ -17,12 +17,12 @@ def _cast(o, d, skip, nodes, first, count, tris, order, stack_size):
     stack_t = np.empty(stack_size)
     for i in range(n):
         t[i], tri[i] = closest_hit(o[i, 0], o[i, 1], o[i, 2], d[i, 0], d[i, 1], d[i, 2], np.inf, skip,
-                                   nodes, first, count, tris, order, stack, stack_t)
+                                   nodes, links, tris, order, stack, stack_t)
     return t, tri
 
 
 def cast(bvh, o, d, skip=-1):
-    return _cast(o, d, skip, bvh.nodes, bvh.first, bvh.count, bvh.tris, bvh.tri_index, bvh.stack_size)
+    return _cast(o, d, skip, bvh.rows, bvh.links, bvh.tris, bvh.tri_index, bvh.stack_size)
 
 
 def brute_force(mesh, o, d):
@@ -156,10 +156,31 @@ def test_ties_go_to_the_smallest_face_number_whatever_the_tree():
     for bvh in _trees(mesh):
         t, tri = cast(bvh, o, d)
         face = _faces(bvh, tri)
-        t_rev, tri_rev = _cast(o, d, -1, bvh.nodes, bvh.first, bvh.count, bvh.tris, -bvh.tri_index, bvh.stack_size)
+        t_rev, tri_rev = _cast(o, d, -1, bvh.rows, bvh.links, bvh.tris, -bvh.tri_index, bvh.stack_size)
         face_rev = _faces(bvh, tri_rev)
         assert (face >= 0).all() and np.array_equal(t, t_rev)
         assert (face <= face_rev).all() and (face < face_rev).sum() >= len(pts) // 2
         if first is None:
             first = (t, face)
         assert np.array_equal(t, first[0]) and np.array_equal(face, first[1])
+
+
+def test_packed_node_rows_hold_each_node_and_contain_its_subtree():
+    """The traversal's packed rows (`Bvh.rows`/`links`, one 64-byte line per node) carry every node's box
+    and links unchanged, and every box contains its children's boxes and its leaf triangles: a ray can
+    only reach a triangle through boxes that hold it."""
+    mesh = trimesh.creation.icosphere(subdivisions=3)
+    bvh = build_bvh(mesh.vertices, mesh.faces)
+    rows, links = bvh.rows, bvh.links
+    assert rows.ctypes.data % 64 == 0 and rows.shape == (bvh.n_nodes, 8) and rows.flags.c_contiguous
+    assert np.shares_memory(rows, links)
+    assert np.array_equal(rows[:, :6], bvh.nodes)
+    assert np.array_equal(links[:, 6], bvh.first) and np.array_equal(links[:, 7], bvh.count)
+    tri = bvh.tris.reshape(-1, 3, 3)
+    for node in range(bvh.n_nodes):
+        lo, hi, f, c = rows[node, :3], rows[node, 3:6], links[node, 6], links[node, 7]
+        if c > 0:
+            inside = tri[f:f + c]
+        else:
+            inside = np.concatenate([rows[f:f + 2, :3], rows[f:f + 2, 3:6]])[:, None, :]
+        assert (inside >= lo).all() and (inside <= hi).all(), node

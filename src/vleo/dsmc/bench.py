@@ -59,7 +59,7 @@ def _cast_all(o, d, bvh):
         stack_t = np.empty(bvh.stack_size)
         for i in range(j * block, min(n, (j + 1) * block)):
             _, hit[i] = closest_hit(o[i, 0], o[i, 1], o[i, 2], d[i, 0], d[i, 1], d[i, 2], np.inf, -1,
-                                    bvh.nodes, bvh.first, bvh.count, bvh.tris, bvh.order, stack, stack_t)
+                                    bvh.nodes, bvh.links, bvh.tris, bvh.order, stack, stack_t)
     return hit
 
 

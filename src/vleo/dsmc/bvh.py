@@ -23,13 +23,39 @@ _NBINS = 16  # SAH bins per axis
 STACK_SIZE = 64
 
 
+# columns of a packed node row (`Bvh.rows`, float64; `Bvh.links` is the same memory read as int64): the box
+# (lo xyz, hi xyz), then first and count as int64 bits
+ROW_FIRST, ROW_COUNT = 6, 7
+ROW_WIDTH = 8  # 64 bytes: one cache line per node
+
+
+def _aligned_rows(n_rows: int) -> np.ndarray:
+    """Zeroed (n_rows, ROW_WIDTH) float64 array starting on a 64-byte boundary, so that every row is one
+    cache line (and a node's two children, adjacent rows, two neighbouring lines)."""
+    raw = np.zeros(n_rows * ROW_WIDTH * 8 + 64, np.uint8)
+    off = (-raw.ctypes.data) % 64
+    return raw[off:off + n_rows * ROW_WIDTH * 8].view(np.float64).reshape(n_rows, ROW_WIDTH)
+
+
+def pack_rows(nodes: np.ndarray, first: np.ndarray, count: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The traversal's node layout: one 64-byte row per node holding its box and its first/count, so a
+    visit touches one cache line instead of three (box row, first, count in separate arrays) and the
+    child's links arrive with its box. Returns (rows float64 (M, 8), links: the same buffer as int64)."""
+    rows = _aligned_rows(len(first))
+    rows[:, :6] = nodes
+    links = rows.view(np.int64)
+    links[:, ROW_FIRST] = first
+    links[:, ROW_COUNT] = count
+    return rows, links
+
+
 @dataclass
 class Bvh:
-    """Nodes: `nodes` (M, 6) packed boxes, lo xyz then hi xyz (one cache line per node); `first`, `count`:
-    a leaf holds triangles first..first+count-1 (in BVH order), an inner node (count = 0) has children
-    first and first + 1. Triangles in BVH order: `tris` (T, 9) packed vertices v0, v1, v2, `normal`
-    the outward unit normals, and `tri_index` maps them back to the mesh's face numbers. `levels`: depth
-    of the tree (the root alone: 1)."""
+    """Nodes: `nodes` (M, 6) boxes, lo xyz then hi xyz; `first`, `count`: a leaf holds triangles
+    first..first+count-1 (in BVH order), an inner node (count = 0) has children first and first + 1;
+    `rows`/`links`: the same in the traversal's packed layout (`pack_rows`). Triangles in BVH order:
+    `tris` (T, 9) packed vertices v0, v1, v2, `normal` the outward unit normals, and `tri_index` maps them
+    back to the mesh's face numbers. `levels`: depth of the tree (the root alone: 1)."""
 
     first: np.ndarray
     count: np.ndarray
@@ -38,6 +64,12 @@ class Bvh:
     nodes: np.ndarray
     tris: np.ndarray
     levels: int
+    rows: np.ndarray = None
+    links: np.ndarray = None
+
+    def __post_init__(self):
+        if self.rows is None:
+            self.rows, self.links = pack_rows(self.nodes, self.first, self.count)
 
     @property
     def n_nodes(self) -> int:
@@ -53,7 +85,7 @@ class Bvh:
 
     def arrays(self) -> BvhArrays:
         """The tree as the tracing kernel's record."""
-        return BvhArrays(self.nodes, self.first, self.count, self.tris, self.normal, self.tri_index, self.stack_size)
+        return BvhArrays(self.rows, self.links, self.tris, self.normal, self.tri_index, self.stack_size)
 
 
 @njit(cache=True)
@@ -232,8 +264,9 @@ def _axis(o, inv, flat, lo, hi, tn, tf):
 
 @njit(cache=True, inline="always")
 def _slab(ox, oy, oz, ix, iy, iz, fx, fy, fz, nodes, node, tmax):
-    """Entry distance of the ray into a node box, or inf when it misses within [0, tmax]. The exit
-    distance is widened by a few ulps so that rounding never drops a box the ray just touches."""
+    """Entry distance of the ray into the box of row `node` of `nodes` (lo xyz, hi xyz first), or inf when
+    it misses within [0, tmax]. The exit distance is widened by a few ulps so that rounding never drops a
+    box the ray just touches."""
     tn, tf = _axis(ox, ix, fx, nodes[node, 0], nodes[node, 3], 0.0, tmax)
     tn, tf = _axis(oy, iy, fy, nodes[node, 1], nodes[node, 4], tn, tf)
     tn, tf = _axis(oz, iz, fz, nodes[node, 2], nodes[node, 5], tn, tf)
@@ -258,13 +291,14 @@ def _pick(k, x, y, z):
 # error_model="numpy": divisions skip Python's zero check (no divisor here can be zero: det == 0 is
 # rejected before dividing, and the dominant component of a unit direction is >= 1/sqrt(3))
 @njit(cache=True, error_model="numpy")
-def closest_hit(ox, oy, oz, dx, dy, dz, tmax, skip, nodes, first, count, tris, order, stack, stack_t):
+def closest_hit(ox, oy, oz, dx, dy, dz, tmax, skip, nodes, links, tris, order, stack, stack_t):
     """Nearest triangle hit by the ray o + t d, 0 < t < tmax, ignoring triangle `skip` (the one the ray
     leaves from). Watertight: a ray through a shared edge or vertex hits at least one of its triangles.
     Ties (triangles at exactly the same t, e.g. a ray through a shared edge) go to the smallest mesh face
     number `order[tri]`, so the answer depends neither on the tree's shape nor on the order it is walked.
-    nodes: (M, 6) boxes (lo xyz, hi xyz); tris: (T, 9) vertices in BVH order; stack, stack_t: scratch
-    (node ids and their entry distances). Returns (t, triangle in BVH order or -1)."""
+    nodes, links: the packed node rows (`pack_rows`: box, then first/count read through `links`); tris:
+    (T, 9) vertices in BVH order; stack, stack_t: scratch (node ids and their entry distances). Returns
+    (t, triangle in BVH order or -1)."""
     ix, iy, iz = _safe_inv(dx), _safe_inv(dy), _safe_inv(dz)
     fx, fy, fz = dx == 0.0, dy == 0.0, dz == 0.0
     # ray-dependent shear of the watertight test: z along the dominant direction component
@@ -289,9 +323,9 @@ def closest_hit(ox, oy, oz, dx, dy, dz, tmax, skip, nodes, first, count, tris, o
     sp = 0
     node = 0
     while True:
-        c = count[node]
+        c = links[node, ROW_COUNT]
         if c > 0:
-            f = first[node]
+            f = links[node, ROW_FIRST]
             for tri in range(f, f + c):
                 if tri == skip:
                     continue
@@ -316,7 +350,7 @@ def closest_hit(ox, oy, oz, dx, dy, dz, tmax, skip, nodes, first, count, tris, o
                 if t > 0.0 and (t < best_t or (t == best_t and best >= 0 and order[tri] < order[best])):
                     best_t, best = t, tri
         else:
-            left = first[node]
+            left = links[node, ROW_FIRST]
             right = left + 1
             tl = _slab(ox, oy, oz, ix, iy, iz, fx, fy, fz, nodes, left, best_t)
             tr = _slab(ox, oy, oz, ix, iy, iz, fx, fy, fz, nodes, right, best_t)

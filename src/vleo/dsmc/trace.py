@@ -210,7 +210,7 @@ def trace_chunk(p0, p1, work, inj, gas, wall, bvh, tallies, field, profile):
                             t = np.inf
                         else:
                             t, tri = closest_hit(px, py, pz, dx, dy, dz, np.inf, skip,
-                                                 bvh.nodes, bvh.first, bvh.count, bvh.tris, bvh.order, stack, stack_t)
+                                                 bvh.nodes, bvh.links, bvh.tris, bvh.order, stack, stack_t)
                             n_rays += 1
                         if tri < 0:
                             if field.on:
