@@ -7,6 +7,8 @@
 3. A DSMC job's road to its first particle: imports, mesh load, then two tiny `run_dsmc` calls in one
    process; the first one includes loading every kernel from numba's on-disk cache and building the BVH,
    the second only the latter (so first - second ~ cache loading). Run it once before with a warm cache.
+   The mesh (the reference body's STL, written beforehand by this process) is read as the DSMC adapters
+   read it (`read_dsmc_mesh`, no trimesh) and, for comparison, with trimesh (`load_mesh`).
 Figures are the minimum over --repeat runs of the child's own getrusage CPU time. Written to
 docs/speed.md by hand, with date, machine and load; never asserted in tests."""
 
@@ -54,16 +56,12 @@ def adapter_imports(repeat: int) -> list[dict]:
 DSMC = """
 t0 = _cpu()
 import numpy as np
-from vleo.dsmc import load_mesh, run_dsmc
-from vleo.geometry.bodies import reference_cylinder
+from vleo.dsmc import {loader}, run_dsmc
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.surface import Surface
 t1 = _cpu()
-import tempfile, os
-stl = os.path.join(tempfile.mkdtemp(), "ref.stl")
-reference_cylinder().export(stl)
 t2 = _cpu()
-mesh = load_mesh(stl)
+mesh = {loader}({stl!r})
 atm, surf = Atmosphere.paper_350km(), Surface(0.95, 0.95, 300.0)
 t3 = _cpu()
 run_dsmc(mesh, atm, surf, 2000, seed=1, threads=1, batches=2)
@@ -91,8 +89,16 @@ def main(argv=None):
     for r in res["adapters"]:
         print(f"{r['adapter']:32s} {r['cpu_total']:6.2f}  {' '.join(r['heavy'])}")
     if not a.no_dsmc:
-        d = res["dsmc"] = _child(DSMC, a.repeat)
-        print("DSMC job, CPU s: " + ", ".join(f"{k} {v:.3f}" for k, v in d.items() if isinstance(v, float)))
+        import tempfile
+
+        from vleo.geometry.bodies import reference_cylinder
+
+        stl = str(Path(tempfile.mkdtemp()) / "reference.stl")
+        reference_cylinder().export(stl)
+        for loader in ("read_dsmc_mesh", "load_mesh"):
+            d = res[f"dsmc_{loader}"] = _child(DSMC.format(loader=loader, stl=stl), a.repeat)
+            print(f"DSMC job ({loader}), CPU s: " + ", ".join(f"{k} {v:.3f}" for k, v in d.items()
+                                                             if isinstance(v, float)) + f"; heavy: {d['heavy']}")
     if a.json:
         Path(a.json).write_text(json.dumps(res, indent=1))
 

@@ -16,11 +16,13 @@ ENV = dict(os.environ, NUMBA_NUM_THREADS="1", MPLBACKEND="Agg",
            PYTHONPATH=os.pathsep.join([str(ROOT / "src"), os.environ.get("PYTHONPATH", "")]))
 
 
-def _loaded_by_imports(script: str) -> set[str]:
-    """Top-level packages loaded by the adapter's own import statements (its body needs `snakemake`)."""
+def _loaded_by_imports(script: str, top_level: bool = True) -> set[str]:
+    """Packages (or with top_level=False every module) loaded by the adapter's own import statements (its
+    body needs `snakemake`)."""
     tree = ast.parse((ROOT / "workflow/scripts" / script).read_text())
     code = "\n".join(ast.unparse(n) for n in tree.body if isinstance(n, (ast.Import, ast.ImportFrom)))
-    code += "\nimport sys\nprint(' '.join(sorted({m.split('.')[0] for m in sys.modules})))"
+    names = "{m.split('.')[0] for m in sys.modules}" if top_level else "set(sys.modules)"
+    code += f"\nimport sys\nprint(' '.join(sorted({names})))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=ENV, cwd=ROOT)
     assert out.returncode == 0, out.stderr[-2000:]
     return set(out.stdout.split())
@@ -34,6 +36,15 @@ def _loaded_by_imports(script: str) -> set[str]:
 ])
 def test_light_adapters_import_only_what_they_use(script, absent):
     assert not _loaded_by_imports(script) & absent
+
+
+@pytest.mark.parametrize("script", ["dsmc_case.py", "dsmc_cll.py", "app_dsmc.py", "app_species.py",
+                                    "dsmc_field.py", "app_field.py"])
+def test_dsmc_adapters_reach_the_dsmc_without_trimesh(script):
+    """The DSMC reads the workflow's binary STLs itself (vleo.dsmc.closed_mesh): trimesh and what it pulls
+    in, plotting and tables are loaded, if at all, after the DSMC has run."""
+    absent = {"trimesh", "networkx", "PIL", "rtree", "scipy.spatial", "matplotlib", "pandas"}
+    assert not _loaded_by_imports(script, top_level=False) & absent
 
 
 def test_vleo_aero_twice_in_one_process_writes_what_two_processes_write(tmp_path):

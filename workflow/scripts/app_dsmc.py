@@ -2,7 +2,7 @@
 
 from pathlib import Path
 
-from vleo.dsmc import load_mesh
+from vleo.dsmc import read_dsmc_mesh
 from vleo.io import read_json, write_json
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.surface import Surface
@@ -14,9 +14,9 @@ w, p, inp = snakemake.wildcards, snakemake.params, snakemake.input
 meta, base_meta = read_json(inp.meta), read_json(inp.base_meta)
 atm = Atmosphere.from_table(read_json(inp.atmosphere))
 surface = Surface(float(w.alpha), float(w.g), p.wall_temperature_K)
-row = run_case(load_mesh(inp.mesh), meta["face_part"], meta["part_names"], atm, surface, float(w.aoa),
+row = run_case(read_dsmc_mesh(inp.mesh), meta["face_part"], meta["part_names"], atm, surface, float(w.aoa),
                int(p.particles), int(p.seeds), int(p.seed), int(p.batches), rule_threads(snakemake),
-               float(meta["a_ref_m2"]), base_mesh=load_mesh(inp.base), base_a_ref_m2=float(base_meta["a_ref_m2"]))
+               float(meta["a_ref_m2"]), base_mesh=read_dsmc_mesh(inp.base), base_a_ref_m2=float(base_meta["a_ref_m2"]))
 row = dict(config=w.app, cant_deg=float(w.cant), base=Path(inp.base).stem,
            alpha_t=float(w.alpha), g=float(w.g), aoa_deg=float(w.aoa), a_ref_m2=float(meta["a_ref_m2"]),
            parts=list(meta["part_names"]), **row)

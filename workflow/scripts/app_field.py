@@ -1,6 +1,6 @@
 """Adapter: one appendage configuration and case -> number density and velocity maps (PNG) and VTK."""
 
-from vleo.dsmc import FieldSpec, load_mesh, run_dsmc
+from vleo.dsmc import FieldSpec, read_dsmc_mesh, run_dsmc
 from vleo.dsmc.field import mid_plane_outline
 from vleo.io import read_json
 from vleo.physics.atmosphere import Atmosphere
@@ -9,7 +9,7 @@ from vleo.study.adapter import rule_threads, setup
 
 log = setup(snakemake, numba=True)
 w, p, out = snakemake.wildcards, snakemake.params, snakemake.output
-mesh = load_mesh(snakemake.input.mesh)
+mesh = read_dsmc_mesh(snakemake.input.mesh)
 res = run_dsmc(mesh, Atmosphere.from_table(read_json(snakemake.input.atmosphere)),
                Surface(float(w.alpha), float(w.g), p.wall_temperature_K), n_particles=int(p.particles),
                seed=int(p.seed), aoa_deg=float(w.aoa), threads=rule_threads(snakemake), batches=int(p.batches),

@@ -1,6 +1,6 @@
 """Adapter: one body at one (alpha_T, g, aoa) -> DSMC result JSON + F_d/A along the body."""
 
-from vleo.dsmc import load_mesh, run_dsmc
+from vleo.dsmc import read_dsmc_mesh, run_dsmc
 from vleo.dsmc.precision import run_dsmc_to_precision
 from vleo.io import read_json, write_json
 from vleo.physics.atmosphere import Atmosphere
@@ -11,7 +11,7 @@ log = setup(snakemake, numba=True)
 w, p = snakemake.wildcards, snakemake.params
 mesh_meta = read_json(snakemake.input.meta)
 surface = Surface(float(w.alpha), float(w.g), p.wall_temperature_K)
-mesh = load_mesh(snakemake.input.mesh)
+mesh = read_dsmc_mesh(snakemake.input.mesh)
 atm = Atmosphere.from_table(read_json(snakemake.input.atmosphere))
 common = dict(  # A_ref of the aligned body, also at angle of attack
     seed=int(p.seed),

@@ -1,6 +1,6 @@
 """Adapter: one body with the CLL wall of results/cll/equivalent_s{design}.json -> DSMC result JSON."""
 
-from vleo.dsmc import load_mesh, run_dsmc
+from vleo.dsmc import read_dsmc_mesh, run_dsmc
 from vleo.dsmc.precision import run_dsmc_to_precision
 from vleo.io import read_json, write_json
 from vleo.physics.atmosphere import Atmosphere
@@ -11,7 +11,7 @@ log = setup(snakemake, numba=True)
 w, p, i = snakemake.wildcards, snakemake.params, snakemake.input
 wall = read_json(i.wall)
 surface = CllSurface(float(wall["alpha_n"]), float(wall["sigma_t"]), float(wall["wall_temperature_K"]))
-mesh = load_mesh(i.mesh)
+mesh = read_dsmc_mesh(i.mesh)
 atm = Atmosphere.from_table(read_json(i.atmosphere))
 common = dict(seed=int(p.seed), aoa_deg=0.0, threads=rule_threads(snakemake), batches=int(p.batches),
               a_ref_m2=float(read_json(i.meta)["a_ref_m2"]))

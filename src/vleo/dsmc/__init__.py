@@ -13,10 +13,11 @@ from vleo.dsmc import trace as _trace  # noqa: E402
 from vleo.dsmc import wall as _wall  # noqa: E402
 from vleo.dsmc.api import DsmcResult, run_dsmc  # noqa: E402
 from vleo.dsmc.bvh import Bvh, build_bvh  # noqa: E402
+from vleo.dsmc.closed_mesh import ClosedMesh, read_dsmc_mesh  # noqa: E402
 from vleo.dsmc.field import FieldSpec, FlowField, write_field_outputs  # noqa: E402
 from vleo.dsmc.mesh import check_closed, load_mesh, projected_area  # noqa: E402
 
 apply_cache_policy(_rng, _bvh, _injection, _wall, _trace)
 
 __all__ = ["DsmcResult", "run_dsmc", "Bvh", "build_bvh", "FieldSpec", "FlowField", "write_field_outputs",
-           "check_closed", "load_mesh", "projected_area"]
+           "check_closed", "load_mesh", "projected_area", "ClosedMesh", "read_dsmc_mesh"]

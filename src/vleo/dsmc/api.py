@@ -18,7 +18,7 @@ from vleo.dsmc import variance as vr_mod
 from vleo.dsmc.bvh import Bvh, build_bvh
 from vleo.dsmc.field import FieldSpec, FlowField
 from vleo.dsmc.injection import InjectionBox, allocate, face_fluxes
-from vleo.dsmc.mesh import as_trimesh, body_length, check_closed, is_convex, projected_area
+from vleo.dsmc.mesh import as_dsmc_mesh, body_length, check_closed, is_convex, projected_area
 from vleo.dsmc.records import WALL_CLL, WALL_MAXWELL, FieldTally, Gas, Injection, ProfileTally, Tallies, Wall, Work
 from vleo.dsmc.tally import DragProfile, SurfaceTally, slice_areas
 from vleo.dsmc.trace import (
@@ -170,8 +170,8 @@ def _progress(done: int, total: int, t0: float) -> None:
 
 def _validate(mesh, atm, surface, n_particles, seed, aoa_deg, sideslip_deg, threads, batches, max_reflections,
               profile_bins, inject_faces):
-    """The checked closed trimesh; VleoInputError naming the first bad input."""
-    tm = check_closed(as_trimesh(mesh))
+    """The checked closed mesh (trimesh.Trimesh or ClosedMesh); VleoInputError naming the first bad input."""
+    tm = check_closed(as_dsmc_mesh(mesh))
     if not isinstance(atm, Atmosphere) or not isinstance(surface, (Surface, CllSurface)):
         raise VleoInputError("atm must be a vleo Atmosphere and surface a vleo Surface or CllSurface")
     if int(batches) != batches or batches < 2:
@@ -405,8 +405,8 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface | CllSurface | None, n_part
              bvh: Bvh | None = None, profile_bins: int = 50, convex_shortcut: bool = True,
              sideslip_deg: float = 0.0, wall_model: str | None = None, alpha_n: float | None = None,
              sigma_t: float | None = None, variance_reduction=None) -> DsmcResult:
-    """Collisionless DSMC of `mesh` (trimesh.Trimesh, (vertices, faces) or a path) in the free stream `atm`
-    with the wall `surface`: a `Surface(alpha_t, g)` (PICLas Maxwell wall) or a `CllSurface(alpha_n,
+    """Collisionless DSMC of `mesh` (trimesh.Trimesh, ClosedMesh, (vertices, faces) or a path) in the free
+    stream `atm` with the wall `surface`: a `Surface(alpha_t, g)` (PICLas Maxwell wall) or a `CllSurface(alpha_n,
     sigma_t)` (Cercignani-Lampis-Lord, docs/cll.md). Equivalently wall_model="cll" with alpha_n, sigma_t
     (surface None: default wall temperature; or a CllSurface whose wall temperature is kept).
 

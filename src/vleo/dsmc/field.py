@@ -103,6 +103,8 @@ class FlowField:
 
 def mid_plane_outline(mesh, z: float):
     """Body cross-section at z as a list of (k, 2) polylines (for drawing over the maps)."""
+    if hasattr(mesh, "to_trimesh"):  # a ClosedMesh (vleo.dsmc.closed_mesh): trimesh draws the section
+        mesh = mesh.to_trimesh()
     try:
         sec = mesh.section(plane_origin=[0.0, 0.0, z], plane_normal=[0.0, 0.0, 1.0])
     except Exception:

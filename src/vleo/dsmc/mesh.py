@@ -3,12 +3,16 @@
 from __future__ import annotations
 
 import os
+import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import trimesh
 
 from vleo.errors import VleoInputError
+
+if TYPE_CHECKING:  # trimesh is imported where a function needs it: the DSMC's own path does without
+    import trimesh
 
 MIN_EXTENT_M = 1e-4  # below this a "satellite" is a unit error (or degenerate), not a body
 PLAUSIBLE_EXTENT_M = (0.01, 50.0)
@@ -92,6 +96,8 @@ def check_closed(mesh: trimesh.Trimesh, name: str = "mesh") -> trimesh.Trimesh:
 
 def load_mesh(path) -> trimesh.Trimesh:
     """Read a mesh file (STL, OBJ, PLY, ...) in metres and check that it is closed."""
+    import trimesh
+
     path = Path(path)
     if not path.is_file():
         raise VleoInputError(f"mesh file {str(path)!r} does not exist")
@@ -110,12 +116,30 @@ def load_mesh(path) -> trimesh.Trimesh:
 
 
 def as_trimesh(mesh) -> trimesh.Trimesh:
+    """A trimesh.Trimesh of a Trimesh, a ClosedMesh, a path or (vertices, faces)."""
+    import trimesh
+
+    from vleo.dsmc.closed_mesh import ClosedMesh
+
     if isinstance(mesh, trimesh.Trimesh):
         return mesh
+    if isinstance(mesh, ClosedMesh):
+        return mesh.to_trimesh()
     if isinstance(mesh, (str, Path)):
         return load_mesh(mesh)
     vertices, faces = mesh
     return trimesh.Trimesh(np.asarray(vertices, float), np.asarray(faces, int), process=True)
+
+
+def as_dsmc_mesh(mesh):
+    """The DSMC's mesh: a ClosedMesh or trimesh.Trimesh as given, else as_trimesh (no trimesh import for a
+    ClosedMesh, see vleo.dsmc.closed_mesh)."""
+    from vleo.dsmc.closed_mesh import ClosedMesh
+
+    tm_module = sys.modules.get("trimesh")  # not imported: then `mesh` cannot be a Trimesh
+    if isinstance(mesh, ClosedMesh) or (tm_module is not None and isinstance(mesh, tm_module.Trimesh)):
+        return mesh
+    return as_trimesh(mesh)
 
 
 CONVEX_TOL = 1e-6  # largest relative volume the convex hull may add to a body that counts as convex
@@ -135,7 +159,25 @@ def is_convex(tm: trimesh.Trimesh) -> bool:
     volume = float(tm.volume)
     if volume <= 0.0:
         return False
-    return bool(float(tm.convex_hull.volume) - volume <= CONVEX_TOL * volume)
+    return bool(convex_hull_volume(tm) - volume <= CONVEX_TOL * volume)
+
+
+def convex_hull_volume(mesh) -> float:
+    """Volume of the mesh's convex hull: trimesh's for a Trimesh; for a ClosedMesh the same qhull call
+    (scipy's ConvexHull with trimesh's options) and the hull's triangles coned to an interior point, in the
+    input's coordinates (qhull's own volume is of the QbB-scaled points). benchmarks/mesh_equality.py
+    compares the two on every study mesh."""
+    from vleo.dsmc.closed_mesh import ClosedMesh
+
+    if not isinstance(mesh, ClosedMesh):
+        return float(mesh.convex_hull.volume)
+    from scipy.spatial import ConvexHull
+
+    pts = np.asarray(mesh.vertices, np.float64)
+    hull = ConvexHull(pts, qhull_options="QbB Pp Qt")
+    centre = pts[hull.vertices].mean(axis=0)  # inside the hull: every facet's cone has the same sign
+    a, b, c = (pts[hull.simplices[:, i]] - centre for i in range(3))
+    return float(np.abs(np.einsum("ij,ij->i", a, np.cross(b, c))).sum() / 6.0)
 
 
 def projected_area(mesh: trimesh.Trimesh, direction) -> float:
@@ -145,6 +187,7 @@ def projected_area(mesh: trimesh.Trimesh, direction) -> float:
     if is_convex(mesh):
         return float(facing)  # exact: every ray meets one front face
     import manifold3d
+    import trimesh
 
     # rotate the flow direction onto z and take the exact 2D union of the projected triangles
     rot = trimesh.geometry.align_vectors(u, [0.0, 0.0, 1.0])[:3, :3]

@@ -19,7 +19,6 @@ import time
 import numpy as np
 
 from vleo.errors import VleoInputError
-from vleo.geometry.appendages import BoomSpec, FinSpec, WingSpec, attach_appendages
 from vleo.physics.frames import flow_direction
 
 APP_PREFIX = "app-"
@@ -41,6 +40,8 @@ def app_body(config: str, cant) -> str:
 
 def specs_for(cfg: dict, cant: float) -> list:
     """Appendage specs of one named configuration (config appendages.configs.NAME) at one cant."""
+    from vleo.geometry.appendages import BoomSpec, FinSpec, WingSpec  # trimesh, manifold3d: not for the DSMC
+
     specs = []
     if cfg.get("wings"):
         specs.append(WingSpec(**dict(cfg["wings"]), cant_deg=float(cant)))
@@ -60,6 +61,8 @@ def specs_for(cfg: dict, cant: float) -> list:
 
 def build_mesh(base_mesh, base_info: dict, cfg: dict, cant: float, max_edge_m: float | None = None):
     """(mesh, info) of one configuration at one cant on its base body; info['face_part'] is a list."""
+    from vleo.geometry.appendages import attach_appendages
+
     mesh, info = attach_appendages(base_mesh, specs_for(cfg, cant), base_info, max_edge_m=max_edge_m)
     info = dict(info)
     info["face_part"] = np.asarray(info["face_part"]).astype(int).tolist()
@@ -106,13 +109,13 @@ def run_case(mesh, face_part, names, atm, surface, aoa_deg: float, n_particles: 
             cache[key] = run(m, a, s, n, **k)
         return cache[key]
 
-    pl = panel(mesh, atm, surface, aoa_deg)
+    common = dict(seed=int(seed), aoa_deg=float(aoa_deg), run=cached_run, **kw)
+    mr = multiple_reflection_share(mesh, atm, surface, int(n_particles), face_part=fp, **common)
+    pl = panel(mesh, atm, surface, aoa_deg)  # after the first DSMC run: the panel model imports trimesh
 
     def panel_first_hits(m):
         return float(pl.drag_N) if m is mesh else float(panel(m, atm, surface, aoa_deg).drag_N)
 
-    common = dict(seed=int(seed), aoa_deg=float(aoa_deg), run=cached_run, **kw)
-    mr = multiple_reflection_share(mesh, atm, surface, int(n_particles), face_part=fp, **common)
     mr_panel = multiple_reflection_share(mesh, atm, surface, int(n_particles), single_hit=panel_first_hits, **common)
     pb = part_breakdown(mesh, fp, names, atm, surface, int(n_particles), n_seeds=int(n_seeds),
                         seed=int(seed) + 1000, run=run, aoa_deg=float(aoa_deg), **kw)
@@ -215,6 +218,20 @@ def species_rows(mesh, atm, surface, species, n_particles: int, seed: int, batch
             "wall_s": float(mr["wall_s"]),
         })
     return rows
+
+
+def write_species_table(rows: list[dict], config: str, csv, md, title: str) -> None:
+    """results/tables/app_species_*.{csv,md} from species_rows (pandas imported here, after the DSMC)."""
+    import pandas as pd
+
+    from vleo.study.tables import write_table
+
+    df = pd.DataFrame(rows)
+    df.insert(0, "config", config)
+    write_table(df, csv, md, title,
+                "Free stream of each species alone (its Table-3 density). panel_diff_pct = (DSMC − panel)/DSMC; "
+                "first_hit_vs_panel_pct = DSMC first hits only / panel − 1 (the panel model's straight-line "
+                "shadows against the DSMC's thermal ones); ± one standard error.")
 
 
 TABLE_COLUMNS = [

@@ -1,0 +1,158 @@
+"""The DSMC's trimesh-free STL reader (vleo.dsmc.closed_mesh) gives bit for bit the mesh the trimesh route
+(vleo.dsmc.mesh.load_mesh) gives, on every kind of body of the study, so the DSMC's numbers cannot change;
+bad files fail as clearly as before. (benchmarks/mesh_equality.py runs the same comparison on every mesh
+of a study run.)"""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import trimesh
+
+from vleo.design.profile_io import synthetic_profile
+from vleo.dsmc.closed_mesh import ClosedMesh, merge_vertices, read_dsmc_mesh
+from vleo.dsmc.mesh import CONVEX_TOL, is_convex, load_mesh
+from vleo.errors import VleoInputError
+from vleo.geometry.bodies import MeshResolution, body_from_profile, reference_cylinder
+
+ARRAYS = ("vertices", "faces", "face_normals", "area_faces", "triangles_center", "bounds", "centroid",
+          "center_mass")
+FACTS = ("is_watertight", "is_winding_consistent", "euler_number", "is_volume")
+COARSE = MeshResolution(n_around=48, n_along=2)
+
+
+def _bodies():
+    from vleo.geometry.appendages import WingSpec, attach_appendages
+    from vleo.geometry.examples import cubesat_3u
+    from vleo.geometry.rings import ring_design, ring_mesh
+
+    ref = reference_cylinder(resolution=COARSE)
+    out = {"reference": ref, "cubesat-3u": cubesat_3u()}
+    for shape, tail in (("a", 25), ("b", 0), ("c", 50)):
+        x, f = synthetic_profile(shape, tail)
+        out[f"opt-{shape}-t{tail}"] = body_from_profile(x, f, shape, COARSE)
+    out["ring2"] = ring_mesh(ring_design(2), COARSE)
+    wing = WingSpec(span_m=0.1, chord_m=0.1, thickness_m=0.004, count=2, hinge_x_m=0.25, cant_deg=30.0)
+    out["app-wings"] = attach_appendages(ref, [wing])[0]
+    return out
+
+
+@pytest.fixture(scope="module")
+def stls(tmp_path_factory):
+    d = tmp_path_factory.mktemp("meshes")
+    paths = {}
+    for name, mesh in _bodies().items():
+        paths[name] = d / f"{name}.stl"
+        paths[name].write_bytes(trimesh.exchange.stl.export_stl(mesh))
+    return paths
+
+
+@pytest.mark.parametrize("name", ["reference", "cubesat-3u", "opt-a-t25", "opt-b-t0", "opt-c-t50", "ring2",
+                                  "app-wings"])
+def test_same_mesh_as_trimesh_bit_for_bit(stls, name):
+    old, new = load_mesh(stls[name]), read_dsmc_mesh(stls[name])
+    assert isinstance(new, ClosedMesh)
+    for attr in ARRAYS:
+        a, b = np.asarray(getattr(old, attr)), np.asarray(getattr(new, attr))
+        assert a.dtype == b.dtype and np.array_equal(a, b), attr
+    assert float(old.volume) == float(new.volume)
+    for attr in FACTS:
+        assert getattr(old, attr) == getattr(new, attr), attr
+    # convexity as before (trimesh's hull mesh) and with qhull's hull of the ClosedMesh's vertices
+    before = bool(old.euler_number == 2 and old.convex_hull.volume - old.volume <= CONVEX_TOL * old.volume)
+    assert is_convex(old) == is_convex(new) == before
+    back = new.to_trimesh()
+    for attr in ("vertices", "faces", "face_normals"):
+        assert np.array_equal(getattr(old, attr), getattr(back, attr)), attr
+
+
+def test_the_study_kinds_cover_convex_and_not(stls):
+    """The comparison above is not vacuous: it meets both outcomes of every check it compares."""
+    meshes = {n: read_dsmc_mesh(p) for n, p in stls.items()}
+    assert is_convex(meshes["reference"]) and is_convex(meshes["opt-a-t25"])
+    assert not is_convex(meshes["ring2"]) and meshes["ring2"].euler_number == 0
+    assert not is_convex(meshes["app-wings"]) and meshes["app-wings"].euler_number == 2
+
+
+def test_vertices_closer_than_the_merge_tolerance_are_one_in_first_occurrence_order():
+    d = 1e-10  # far below trimesh's tol.merge (1e-8 m): the same vertex
+    corners = np.array([[1, 0, 0], [0, 1, 0], [0, 0, 0], [0, 0, 0 + d], [0, 1, 0], [0, 0, 1]], float)
+    v, f = merge_vertices(corners)
+    assert np.array_equal(v, corners[[0, 1, 2, 5]]) and np.array_equal(f, [[0, 1, 2], [2, 1, 3]])
+    tm = trimesh.Trimesh(corners, np.arange(6).reshape(-1, 3), process=False)
+    tm.merge_vertices()
+    assert np.array_equal(tm.vertices, v) and np.array_equal(tm.faces, f)
+
+
+def test_other_files_keep_the_trimesh_route(stls, tmp_path):
+    ascii_stl = tmp_path / "ascii.stl"
+    ascii_stl.write_text(trimesh.exchange.stl.export_stl_ascii(trimesh.load_mesh(stls["reference"])))
+    obj = tmp_path / "body.obj"
+    trimesh.load_mesh(stls["reference"]).export(obj)
+    for path in (ascii_stl, obj):
+        assert isinstance(read_dsmc_mesh(path), trimesh.Trimesh)
+
+
+def _same_error(path):
+    with pytest.raises(VleoInputError) as old:
+        load_mesh(path)
+    with pytest.raises(VleoInputError) as new:
+        read_dsmc_mesh(path)
+    assert str(new.value) == str(old.value)
+    return str(new.value)
+
+
+def test_bad_files_fail_with_the_same_message(stls, tmp_path):
+    ref = trimesh.load_mesh(stls["reference"])
+    open_mesh = tmp_path / "open.stl"
+    open_mesh.write_bytes(trimesh.exchange.stl.export_stl(trimesh.Trimesh(ref.vertices, ref.faces[1:])))
+    assert "not closed" in _same_error(open_mesh)
+    flipped = tmp_path / "inside-out.stl"
+    flipped.write_bytes(trimesh.exchange.stl.export_stl(trimesh.Trimesh(ref.vertices, ref.faces[:, ::-1])))
+    assert "inwards" in _same_error(flipped)
+    nan = tmp_path / "nan.stl"
+    v = np.array(ref.vertices)
+    v[3] = np.nan
+    nan.write_bytes(trimesh.exchange.stl.export_stl(trimesh.Trimesh(v, ref.faces, process=False)))
+    assert "non-finite" in _same_error(nan)
+    tiny = tmp_path / "tiny.stl"
+    tiny.write_bytes(trimesh.exchange.stl.export_stl(trimesh.Trimesh(ref.vertices * 1e-5, ref.faces)))
+    assert "below" in _same_error(tiny)
+    empty = tmp_path / "empty.stl"
+    empty.write_bytes(bytes(80) + (0).to_bytes(4, "little"))
+    _same_error(empty)
+    truncated = tmp_path / "truncated.stl"
+    truncated.write_bytes(stls["reference"].read_bytes()[:1000])
+    _same_error(truncated)
+    garbage = tmp_path / "garbage.stl"
+    garbage.write_bytes(b"not a mesh at all\n" * 10)
+    _same_error(garbage)
+    assert "does not exist" in _same_error(tmp_path / "missing.stl")
+
+
+def test_reading_an_stl_for_the_dsmc_imports_no_trimesh_nor_scipy_spatial(stls):
+    code = (f"import sys\nfrom vleo.dsmc import read_dsmc_mesh\nm = read_dsmc_mesh({str(stls['opt-a-t25'])!r})\n"
+            "print(type(m).__name__, 'trimesh' in sys.modules, 'scipy.spatial' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr[-2000:]
+    assert out.stdout.split() == ["ClosedMesh", "False", "False"]
+
+
+@pytest.mark.parametrize("name, aoa, a_ref", [("reference", 4.0, None), ("ring2", 0.0, None),
+                                              ("app-wings", 4.0, 0.02)])
+def test_dsmc_numbers_are_the_same_from_either_reader(stls, name, aoa, a_ref):
+    """End to end: the same DsmcResult, every number (to_dict, batch drags, surface tally), whichever reader
+    gave the mesh; the reference area from the mesh where none is given (convex and not)."""
+    from vleo.dsmc import run_dsmc
+    from vleo.physics.atmosphere import Atmosphere
+    from vleo.physics.surface import Surface
+
+    atm, surf = Atmosphere.paper_350km(), Surface(0.2, 0.2, 300.0)
+    res = [run_dsmc(m, atm, surf, 20_000, seed=3, aoa_deg=aoa, a_ref_m2=a_ref, threads=1, batches=4)
+           for m in (load_mesh(stls[name]), read_dsmc_mesh(stls[name]))]
+    timing = ("wall_s", "trace_s")
+    a, b = ({k: v for k, v in r.to_dict().items() if k not in timing} for r in res)
+    assert a == b
+    assert np.array_equal(res[0].batch_drag_N, res[1].batch_drag_N)
+    assert np.array_equal(res[0].surface.pressure_Pa, res[1].surface.pressure_Pa)
