@@ -23,7 +23,7 @@ import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-HEAVY = ("numpy", "scipy", "pandas", "numba", "trimesh", "matplotlib", "snakemake")
+HEAVY = ("numpy", "scipy", "scipy.special", "scipy.spatial", "pandas", "numba", "trimesh", "matplotlib", "snakemake")
 
 _CPU = "import resource as _r\ndef _cpu():\n    u = _r.getrusage(_r.RUSAGE_SELF)\n    return u.ru_utime + u.ru_stime\n"
 
@@ -64,11 +64,14 @@ t2 = _cpu()
 mesh = {loader}({stl!r})
 atm, surf = Atmosphere.paper_350km(), Surface(0.95, 0.95, 300.0)
 t3 = _cpu()
+from vleo.dsmc.mesh import is_convex
+is_convex(mesh)  # run_dsmc's convexity test, timed apart: for a ClosedMesh its qhull import is here
+t3b = _cpu()
 run_dsmc(mesh, atm, surf, 2000, seed=1, threads=1, batches=2)
 t4 = _cpu()
 run_dsmc(mesh, atm, surf, 2000, seed=1, threads=1, batches=2)
 t5 = _cpu()
-out = dict(start_to_main=t0, imports=t1 - t0, load_mesh=t3 - t2, first_run_2000=t4 - t3,
+out = dict(start_to_main=t0, imports=t1 - t0, load_mesh=t3 - t2, convexity=t3b - t3, first_run_2000=t4 - t3b,
            second_run_2000=t5 - t4, to_first_trace=t0 + (t1 - t0) + (t3 - t2) + (t4 - t3))
 """
 
@@ -77,17 +80,22 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--no-dsmc", action="store_true")
+    ap.add_argument("--dsmc-only", action="store_true", help="only the DSMC job's road to its first particle")
+    ap.add_argument("--loaders", default="read_dsmc_mesh,load_mesh",
+                    help="mesh readers to time (load_mesh alone for a checkout without read_dsmc_mesh)")
     ap.add_argument("--json", help="also write the figures here")
     a = ap.parse_args(argv)
-    res = {"python": _child("out = {}", a.repeat)["cpu_total"],
+    res = {} if a.dsmc_only else {"python": _child("out = {}", a.repeat)["cpu_total"],
            "snakemake_preamble": _child("import pickle\nfrom snakemake.logging import logger\n"
                                         "from snakemake.iocontainers import Snakemake\nout = {}",
                                         a.repeat)["cpu_total"]}
-    print(f"bare python: {res['python']:.3f} s CPU; + Snakemake's script preamble: {res['snakemake_preamble']:.3f} s")
-    res["adapters"] = adapter_imports(a.repeat)
-    print(f"{'adapter (top-level imports)':32s} {'CPU s':>6s}  heavy packages loaded")
-    for r in res["adapters"]:
-        print(f"{r['adapter']:32s} {r['cpu_total']:6.2f}  {' '.join(r['heavy'])}")
+    if not a.dsmc_only:
+        print(f"bare python: {res['python']:.3f} s CPU; + Snakemake's script preamble: "
+              f"{res['snakemake_preamble']:.3f} s")
+        res["adapters"] = adapter_imports(a.repeat)
+        print(f"{'adapter (top-level imports)':32s} {'CPU s':>6s}  heavy packages loaded")
+        for r in res["adapters"]:
+            print(f"{r['adapter']:32s} {r['cpu_total']:6.2f}  {' '.join(r['heavy'])}")
     if not a.no_dsmc:
         import tempfile
 
@@ -95,7 +103,7 @@ def main(argv=None):
 
         stl = str(Path(tempfile.mkdtemp()) / "reference.stl")
         reference_cylinder().export(stl)
-        for loader in ("read_dsmc_mesh", "load_mesh"):
+        for loader in a.loaders.split(","):
             d = res[f"dsmc_{loader}"] = _child(DSMC.format(loader=loader, stl=stl), a.repeat)
             print(f"DSMC job ({loader}), CPU s: " + ", ".join(f"{k} {v:.3f}" for k, v in d.items()
                                                              if isinstance(v, float)) + f"; heavy: {d['heavy']}")
