@@ -107,6 +107,20 @@ def test_freeform_meshes_meet_the_constraints(workdir):
     assert (workdir / "results/figures/freeform_views.png").stat().st_size > 10_000
 
 
+def test_resolution_level_of_the_main_design_is_the_main_design(workdir):
+    """The resolution level with the main design's spec (quad, 4 x 8, at 0.95) is that design's optimum, read
+    from its file rather than optimised a second time (issue 19); the other levels are their own runs."""
+    assert not (workdir / "results/freeform/resolution/t0-s0.95_quad_p4_a8.json").exists()
+    for other in ("quad_p3_a8", "axisymmetric_p3_a8", "axisymmetric_p4_a8"):
+        assert (workdir / f"results/freeform/resolution/t0-s0.95_{other}.json").exists(), other
+    design = json.loads((workdir / "results/freeform/freeform-t0-s0.95.json").read_text())
+    assert (design["spec"]["symmetry"], design["spec"]["n_polar"], design["spec"]["n_azimuth"]) == ("quad", 4, 8)
+    res = pd.read_csv(workdir / "results/tables/freeform_resolution.csv")
+    row = res[(res["symmetry"] == "quad") & (res["n_polar"] == 4)].iloc[0]
+    assert row["drag_N"] == pytest.approx(design["metrics"]["drag_N"], rel=1e-8)  # the CSV's 9 digits
+    assert row["n_faces"] == design["metrics"]["n_faces"] and row["starts"] == len(design["starts"])
+
+
 # (a negative size and a payload longer than L: tests/test_fuzz_inputs.py, tests/test_freeform_table.py)
 @pytest.mark.parametrize("override, needle, code", [
     ("freeform: {payload: {box: [0.45, 0.12, 0.12]}}", "freeform.payload.box = [0.45, 0.12, 0.12] does not fit", 2),

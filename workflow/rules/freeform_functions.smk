@@ -86,11 +86,20 @@ def freeform_resolution_keys():
     ]
 
 
+def freeform_resolution_run(surface, tail, sym, level):
+    """The optimum of one resolution-study run. The level whose spec is a main design's (config freeform's
+    symmetry, n_polar x n_azimuth, at one of its surfaces) is that design's own file, not a second
+    optimisation of the same spec (issue 19; the optimiser is deterministic, so the row is the same)."""
+    main = spec_config(FREEFORM, config["body"], tail)
+    if spec_config(FREEFORM, config["body"], tail, level, sym) == main and fmt_surface(surface) in {
+        fmt_surface(s) for s in FREEFORM_SURFACES
+    }:
+        return f"{RESULTS}/freeform/freeform-t{tail}-s{fmt_surface(surface)}.json"
+    return f"{RESULTS}/freeform/resolution/t{tail}-s{fmt_surface(surface)}_{sym}_p{level[0]}_a{level[1]}.json"
+
+
 def freeform_resolution_runs(wildcards=None):
-    return [
-        f"{RESULTS}/freeform/resolution/t{t}-s{fmt_surface(s)}_{sym}_p{r[0]}_a{r[1]}.json"
-        for s, t, sym, r in freeform_resolution_keys()
-    ]
+    return [freeform_resolution_run(*key) for key in freeform_resolution_keys()]
 
 
 def freeform_targets():

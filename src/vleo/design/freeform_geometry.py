@@ -22,6 +22,7 @@ import trimesh
 from scipy.optimize import linprog
 from scipy.spatial import HalfspaceIntersection, cKDTree
 
+from vleo.design.freeform_kernels import polytope_faces
 from vleo.errors import VleoInputError
 
 REL_TOL = 1e-9  # a vertex lies on plane k when |n_k . v - h_k| < REL_TOL * body size (qhull gives ~1e-15)
@@ -90,6 +91,23 @@ def interior_point(normals, h, hint=None):
     return res.x[:3], float(res.x[3])
 
 
+_FRAMES: dict = {}
+
+
+def _face_frames(normals):
+    """Per plane the in-plane basis (e1, e2) and the normals' cosines, n_k . n_j: they depend on the normals
+    only, which an optimisation keeps fixed, so they are kept for the last normal set (one entry)."""
+    key = normals.tobytes()
+    if key not in _FRAMES:
+        ref = np.where(np.abs(normals[:, :1]) < 0.9, [[1.0, 0.0, 0.0]], [[0.0, 1.0, 0.0]])
+        basis1 = np.cross(normals, ref)
+        basis1 /= np.linalg.norm(basis1, axis=1)[:, None]
+        basis2 = np.cross(normals, basis1)  # (e1, e2, n) right-handed: increasing angle = counter-clockwise from outside
+        _FRAMES.clear()
+        _FRAMES[key] = (basis1, basis2, np.einsum("ij,kj->ik", normals, normals))
+    return _FRAMES[key]
+
+
 def polytope(normals, h, hint=None) -> Polytope:
     """Vertices, face polygons, areas, volume and edges of P(h) = {p : normals @ p <= h}."""
     normals = np.asarray(normals, float)
@@ -111,38 +129,19 @@ def polytope(normals, h, hint=None) -> Polytope:
     _, first, inverse = np.unique(label, return_index=True, return_inverse=True)
     verts = pts[first]
     on = np.abs(np.einsum("vj,kj->vk", verts, normals) - h[None, :]) < tol  # (nv, K); einsum: no BLAS
-    faces, areas, edges = [], np.zeros(len(h)), {}
-    ref = np.where(np.abs(normals[:, :1]) < 0.9, [[1.0, 0.0, 0.0]], [[0.0, 1.0, 0.0]])
-    basis1 = np.cross(normals, ref)
-    basis1 /= np.linalg.norm(basis1, axis=1)[:, None]
-    basis2 = np.cross(normals, basis1)  # (e1, e2, n) right-handed: increasing angle = counter-clockwise from outside
-    cos_nn = np.einsum("ij,kj->ik", normals, normals)
-    for k in range(len(h)):
-        idx = np.nonzero(on[:, k])[0]
-        if len(idx) < 3:
-            faces.append([])
-            continue
-        e1, e2 = basis1[k], basis2[k]
-        rel = verts[idx] - verts[idx].mean(axis=0)
-        u, w = np.einsum("ij,j->i", rel, e1), np.einsum("ij,j->i", rel, e2)
-        o = np.argsort(np.arctan2(w, u))
-        ring, u, w = idx[o], u[o], w[o]
-        nx = np.arange(1, len(ring) + 1) % len(ring)  # next vertex around the ring
-        a = 0.5 * float(np.sum(u * w[nx] - u[nx] * w))  # shoelace
-        if a <= 0.0:
-            faces.append([])
-            continue
-        faces.append(list(ring))
-        areas[k] = a
-        lengths = np.hypot(u[nx] - u, w[nx] - w)
-        shared = on[ring] & on[ring[nx]]  # (edges, K): planes through both ends of each edge
-        shared[:, k] = False
-        # the edge belongs to the neighbour whose normal differs most from n_k (a plane that merely
-        # touches the edge does not bound a face along it); stored once, from the lower face index
-        cosines = np.where(shared, cos_nn[k][None, :], np.inf)
-        for j, length, any_ in zip(np.argmin(cosines, axis=1), lengths, shared.any(axis=1)):
-            if any_ and k < j:
-                edges[(k, int(j))] = edges.get((k, int(j)), 0.0) + float(length)
+    basis1, basis2, cos_nn = _face_frames(normals)
+    # per face: vertices ordered by angle about their centroid, shoelace area, and each edge given to the
+    # neighbour whose normal differs most from n_k (a plane that merely touches the edge does not bound a
+    # face along it), stored once from the lower face index; numba kernel, bit-identical to the numpy loop
+    areas, ring_len, rings, edge_k, edge_j, edge_len = polytope_faces(
+        np.ascontiguousarray(verts), np.ascontiguousarray(on), basis1, basis2, cos_nn)
+    rings, faces, e = rings.tolist(), [], 0
+    for n in ring_len.tolist():
+        faces.append(rings[e:e + n])
+        e += n
+    edges = {}
+    for k, j, length in zip(edge_k.tolist(), edge_j.tolist(), edge_len.tolist()):
+        edges[(k, j)] = edges.get((k, j), 0.0) + length
     volume = float(np.sum(h * areas) / 3.0 - (p0 @ (normals * areas[:, None]).sum(axis=0)) / 3.0)
     return Polytope(normals, h, verts, faces, areas, volume, edges)
 

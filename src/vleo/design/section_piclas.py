@@ -33,13 +33,25 @@ def _lagrange_weights(gamma, n: int):
     return i, w, tuple(d / h for d in dw)
 
 
+_TABLES: dict = {}
+
+
+def _wall_table(atm: Atmosphere, surface: Surface):
+    """vleo.aero.wall_table, kept per (atmosphere, surface) in the process: a free-form optimisation builds
+    the same table five times (its coefficients and four revolved starting designs), ~0.5 s CPU each."""
+    from vleo.aero import wall_table
+
+    key = (repr(atm.as_table()), type(surface).__name__, surface)
+    if key not in _TABLES:
+        _TABLES[key] = wall_table(atm, surface)
+    return _TABLES[key]
+
+
 class PiclasSection:
     """B(gamma) and dB/dgamma of the exact PICLas wall for one atmosphere and surface (table built once)."""
 
     def __init__(self, atm: Atmosphere, surface: Surface, table=None):
-        from vleo.aero import wall_table
-
-        self.table = wall_table(atm, surface) if table is None else table
+        self.table = _wall_table(atm, surface) if table is None else table
         self.q_Pa = float(atm.dynamic_pressure_Pa)
         self._p = np.ascontiguousarray(self.table.pressure_Pa) / self.q_Pa
         self._t = np.ascontiguousarray(self.table.shear_Pa) / self.q_Pa
