@@ -187,7 +187,7 @@ class _CdaTable:
         row = self.rows.get(j)
         if row is None:
             epoch = self.start + np.timedelta64(int(round(j * self.dt)), "s")
-            _, n, temp, *_ = msis.orbit_mean(np.array([epoch]), self.h, self.scen, self.inc, self.samples)
+            _, n, temp, *_ = msis.orbit_mean_cached(epoch, self.h, self.scen, self.inc, self.samples)
             a = R_EARTH + self.h * 1e3
             v = circular_speed(a)
             if self.corotating:

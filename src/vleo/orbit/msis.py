@@ -107,8 +107,27 @@ _CACHE: dict = {}
 CALLS = {"pymsis": 0}  # counter for the vectorisation test and the benchmark
 
 
+_MEANS: dict = {}  # orbit_mean_cached: the C_D A tables' free streams, shared by every body of a study
+
+
 def clear_cache() -> None:
     _CACHE.clear()
+    _MEANS.clear()
+
+
+def orbit_mean_cached(epoch, alts_km, scen: SolarScenario, inclination_deg: float, samples=DEFAULT_SAMPLES):
+    """orbit_mean at one epoch, kept in the process: the decay's C_D A tables (vleo.orbit.decay._CdaTable)
+    ask for the same (epoch, altitudes, scenario, inclination) for every body of a study (issue 19: 7775
+    pymsis calls for 78 bodies x 4 scenarios, ~100 distinct). The arrays are returned read-only."""
+    alts_km = np.asarray(alts_km, dtype=float)
+    key = (scen.key(), float(inclination_deg), tuple(samples), np.datetime64(epoch, "s").astype(np.int64).item(),
+           alts_km.tobytes())
+    if key not in _MEANS:
+        out = orbit_mean(np.array([epoch]), alts_km, scen, inclination_deg, samples)
+        for a in out:
+            a.setflags(write=False)
+        _MEANS[key] = out
+    return _MEANS[key]
 
 
 def _msis_points(epochs, lat, lon, alt_km, f107, f107a, ap):
