@@ -109,10 +109,9 @@ appendages:                      # beyond the paper: solar-array wings, fins and
   surfaces: [0.95, 0.65, 0.20, 0.00]
   aoa_deg: [0, 4]
   particles: 1000000
-  seeds: 4
+  seeds: 0                       # per-part error bars from the full run's batches (no extra runs)
   variance_reduction: []         # appendage meshes: mixed gains, kept plain (docs/appendages.md, Variance reduction)
-  base_variance_reduction: [wall, strata]  # the convex bare body: 2.4-9x less variance per particle
-  base_particles_share: 0.5      # so its drag error bar stays below the plain estimator's at the full count
+  # the bare base body's drag: the study's own dsmc case of the base (base_* keys deprecated, ignored)
   margin_aoa_deg: 2.0
   field: ["two-wing:0:0.95", "two-wing:60:0.00"]
   species: {config: two-wing, cant_deg: 0, surface: 0.95, species: [O, N2, He, H]}

@@ -54,7 +54,7 @@ appendages:                      # one configuration, two cants, two surfaces, a
   surfaces: [0.95, 0.00]
   aoa_deg: [0]
   particles: 40000
-  seeds: 4
+  seeds: 0
   field: ["two-wing:0:0.95"]
   species: {config: two-wing, cant_deg: 0, surface: 0.95, species: [O, He, H]}
 freeform:                        # one design per kind of surface, coarse polytope, one start

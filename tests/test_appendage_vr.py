@@ -1,7 +1,8 @@
 """Variance reduction in the appendage cases (vleo.study.appendage_study.run_case(variance_reduction=...),
 docs/appendages.md "Variance reduction"): every run type stays unbiased, the first-hit run stays paired with
 the all-reflections run, the per-part sums still equal the total, and the numbers do not depend on the
-thread count. Tolerances: K standard errors of the Monte-Carlo estimate (batches or seeds)."""
+thread count. Per-part error bars come from one run's batch groups (run_dsmc(face_groups=...), one work
+slot each). Tolerances: K standard errors of the Monte-Carlo estimate (batches, batch groups or seeds)."""
 import numpy as np
 import pytest
 
@@ -12,7 +13,7 @@ from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.frames import flow_direction
 from vleo.physics.surface import Surface
 from vleo.study import appendage_study as app
-from vleo.study.parts import multiple_reflection_share, part_breakdown, part_forces
+from vleo.study.parts import batch_part_drag, mean_stderr, multiple_reflection_share, part_forces
 
 VR = ("wall", "strata")
 K = 4.0  # batch error bars (16 batches): a 4-sigma miss of a correct estimator has odds ~1e-3
@@ -93,23 +94,67 @@ def test_first_hit_drag_with_vr_matches_the_exact_panel_model_on_a_convex_body(b
     assert mr["mr_drag_N"] == pytest.approx(0.0, abs=1e-12 * exact)  # convex: no re-hits, same particles
 
 
-def test_per_part_drag_with_vr_matches_the_exact_panel_model_per_part(body, atm):
-    """Per-part drag from independent seeds with VR on a convex body cut into nose / side / tail parts:
-    each part within K_SEEDS standard errors (8 seeds, Student t with 7 dof) of the panel model's per-part
-    drag, and the parts of every run sum to its total."""
-    k_seeds = 5.0  # P(|t_7| > 5) ~ 1.6e-3 per part
-    mesh, info = body
+def _cut(mesh):
+    """nose / side / tail labels of the reference cylinder (by face normal)."""
     nx = mesh.face_normals[:, 0]
-    lab = np.where(nx < -0.5, 0, np.where(nx > 0.5, 2, 1))
+    return np.where(nx < -0.5, 0, np.where(nx > 0.5, 2, 1))
+
+
+@pytest.mark.parametrize("vr", [(), VR])
+def test_per_part_drag_from_the_batches_matches_the_exact_panel_model_per_part(body, atm, vr):
+    """Per-part drag and error bars from ONE run's batch groups (face_groups; 32 batches -> 16 samples of 2
+    batches), plain and with VR, on a convex body cut into nose / side / tail: each part within K_GROUPS
+    standard errors of the panel model's per-part drag (exact there), and the parts of every sample sum to
+    that sample's total drag (its batches' mean) to 1e-10."""
+    k_groups = 4.5  # Student t with 15 dof: P(|t| > 4.5) ~ 4e-4 per part
+    mesh, info = body
+    lab = _cut(mesh)
     surf = Surface(0.2, 0.2, 300.0)
-    pb = part_breakdown(mesh, lab, ["nose", "side", "tail"], atm, surf, 8 * 30000, n_seeds=8, seed=21,
-                        batches=BATCHES, threads=1, a_ref_m2=info["a_ref_m2"], aoa_deg=4.0, variance_reduction=VR)
+    res = run_dsmc(mesh, atm, surf, 32 * 6000, seed=21, batches=32, threads=1, a_ref_m2=info["a_ref_m2"],
+                   aoa_deg=4.0, variance_reduction=vr, face_groups=lab)
+    samples = batch_part_drag(res)
+    assert samples.shape == (16, 3)
+    drag, err = mean_stderr(samples)
     pl = app.panel(mesh, atm, surf, 4.0)
     exact = np.bincount(lab, weights=pl.panel_force_N @ flow_direction(4.0), minlength=3)
-    assert np.all(np.abs(pb.drag_N - exact) < k_seeds * pb.drag_stderr_N)
-    for r in pb.runs:
-        assert isinstance(r.to_dict()["variance_reduction"]["strata"], int)
-        assert part_forces(r, lab, 3)["drag_N"].sum() == pytest.approx(r.drag_N, rel=1e-10)
+    assert np.all(np.abs(drag - exact) < k_groups * err), (drag - exact) / err
+    slot_total = np.array([res.batch_drag_N[s::16].mean() for s in range(16)])  # slot s owns s, s + 16
+    assert np.allclose(samples.sum(axis=1), slot_total, rtol=1e-10, atol=0)
+    assert drag.sum() == pytest.approx(res.drag_N, rel=1e-10)
+    assert np.allclose(drag, part_forces(res, lab, 3)["drag_N"], rtol=1e-10)
+
+
+def test_face_groups_change_no_number_of_the_run(body, atm):
+    """face_groups only adds the per-sample group tally: drag, its error bar and the surface tally are the
+    same bits (32 batches: the slot count stays 16); with 20 batches the slots become 10 (a divisor), and
+    the run's numbers change at most by rounding (the same particles, summed in other slots)."""
+    mesh, info = body
+    lab = _cut(mesh)
+    kw = dict(seed=4, threads=1, a_ref_m2=info["a_ref_m2"], variance_reduction=VR)
+    a = run_dsmc(mesh, atm, Surface(0.95, 0.95, 300.0), N, batches=32, **kw)
+    b = run_dsmc(mesh, atm, Surface(0.95, 0.95, 300.0), N, batches=32, face_groups=lab, **kw)
+    assert (a.drag_N, a.drag_stderr_N) == (b.drag_N, b.drag_stderr_N)
+    assert np.array_equal(a.surface.force, b.surface.force) and a.group_batch_force_N is None
+    c = run_dsmc(mesh, atm, Surface(0.95, 0.95, 300.0), N, batches=20, face_groups=lab, **kw)
+    d = run_dsmc(mesh, atm, Surface(0.95, 0.95, 300.0), N, batches=20, **kw)
+    assert c.group_batch_force_N.shape == (10, 3, 3) and c.drag_N == d.drag_N
+    assert np.allclose(c.surface.force, d.surface.force, rtol=1e-12, atol=1e-12 * np.abs(d.surface.force).max())
+    with pytest.raises(Exception, match="face_groups"):
+        run_dsmc(mesh, atm, Surface(0.95, 0.95, 300.0), N, batches=32, face_groups=lab[:-1], **kw)
+
+
+def test_batch_error_bars_agree_with_the_seeds(wings, atm):
+    """The two per-part schemes estimate the same expectation: the wings' and the body's drag from the
+    batch groups of one run and from 8 independent seeds agree within K combined standard errors."""
+    mesh, info = wings
+    args = (mesh, info["face_part"], info["part_names"], atm, Surface(0.95, 0.95, 300.0), 0.0, N)
+    rest = (3, 32, 1, info["a_ref_m2"])
+    batch = app.run_case(*args, 0, *rest)
+    seeds = app.run_case(*args, 8, *rest)
+    assert batch["n_seeds"] == 16 and seeds["n_seeds"] == 8 and batch["n_runs"] == 2 and seeds["n_runs"] == 10
+    for kind in ("body", "wing"):
+        err = np.hypot(batch[f"drag_{kind}_stderr_N"], seeds[f"drag_{kind}_stderr_N"])
+        assert abs(batch[f"drag_{kind}_N"] - seeds[f"drag_{kind}_N"]) < K * err, kind
 
 
 def test_vr_case_parts_sum_to_the_total_and_agree_with_the_plain_case(wings, body, atm):
@@ -122,6 +167,16 @@ def test_vr_case_parts_sum_to_the_total_and_agree_with_the_plain_case(wings, bod
     assert all(kw.get("variance_reduction") == VR for kw, _ in runs) and len(runs) == 2 + 4 + 1
     for _, r in runs[:-1]:  # the per-triangle tally carries the same conditional means: parts sum to the total
         assert part_forces(r, info["face_part"], 3)["drag_N"].sum() == pytest.approx(r.drag_N, rel=1e-10)
+    # the batch-group scheme (n_seeds 0): two runs on the appendage mesh, every sample's parts sum to its total
+    runs0 = []
+    vr0 = app.run_case(*args[:7], 0, *args[8:], variance_reduction=VR, run=recording_run(runs0))
+    assert len(runs0) == 2 and vr0["drag_dsmc_N"] == vr["drag_dsmc_N"]
+    for _, r in runs0:
+        n_s = batch_part_drag(r).shape[0]  # 16 batches -> 16 slots of one batch each
+        per_slot = np.array([r.batch_drag_N[s::n_s].mean() for s in range(n_s)])
+        assert n_s == 16 and np.allclose(batch_part_drag(r).sum(axis=1), per_slot, rtol=1e-10, atol=0)
+    err = np.hypot(vr0["drag_wing_stderr_N"], vr["drag_wing_stderr_N"])
+    assert abs(vr0["drag_wing_N"] - vr["drag_wing_N"]) < K * err
     plain = app.run_case(*args, base_mesh=body[0], base_a_ref_m2=body[1]["a_ref_m2"])
     assert vr["leaked_particles"] == 0 and vr["lost_particles"] == 0
     for key in ("drag_dsmc_N", "drag_first_hit_dsmc_N", "drag_base_dsmc_N"):
@@ -133,16 +188,16 @@ def test_vr_case_parts_sum_to_the_total_and_agree_with_the_plain_case(wings, bod
 
 def test_vr_case_same_numbers_on_1_and_2_threads(wings, atm):
     mesh, info = wings
-    rows = [app.run_case(mesh, info["face_part"], info["part_names"], atm, Surface(0.2, 0.2, 300.0), 4.0, N, 2, 3,
+    rows = [app.run_case(mesh, info["face_part"], info["part_names"], atm, Surface(0.2, 0.2, 300.0), 4.0, N, 0, 3,
                          BATCHES, t, info["a_ref_m2"], variance_reduction=VR) for t in (1, 2)]
     for r in rows:
         r.pop("wall_s")
     assert rows[0] == rows[1]
 
 
-def test_config_check_names_a_base_share_too_small_to_run():
-    """appendages.base_particles_share * particles below 7 species x 6 faces x batches: the base run could
-    not start, so the config check stops Snakemake naming the key (before any job)."""
+def test_config_check_refuses_one_seed_and_too_few_particles():
+    """appendages.seeds = 1 gives no error bar, and particles below 7 species x 6 faces x batches cannot
+    start a run: the config check stops Snakemake naming the key (before any job)."""
     from pathlib import Path
 
     import yaml
@@ -151,5 +206,9 @@ def test_config_check_names_a_base_share_too_small_to_run():
 
     app_cfg = yaml.safe_load((Path(__file__).parents[1] / "config" / "config.yaml").read_text())["appendages"]
     assert _appendage_errors(app_cfg, 32, 0.5) == []
-    errors = _appendage_errors(dict(app_cfg, base_particles_share=0.001), 32, 0.5)
-    assert len(errors) == 1 and "appendages.base_particles_share" in errors[0] and "1000 particles" in errors[0]
+    errors = _appendage_errors(dict(app_cfg, seeds=1), 32, 0.5)
+    assert len(errors) == 1 and "appendages.seeds = 1" in errors[0]
+    errors = _appendage_errors(dict(app_cfg, particles=1000), 32, 0.5)
+    assert len(errors) == 1 and "appendages.particles = 1000" in errors[0]
+    errors = _appendage_errors(dict(app_cfg, particles=10000, seeds=8), 32, 0.5)
+    assert len(errors) == 1 and "appendages.particles / appendages.seeds = 1250" in errors[0]

@@ -3,7 +3,8 @@
 # per part) and by the exact shaded panel model (vleo.aero), at the block's surfaces and attitudes.
 #
 # Own case rule (app_dsmc) rather than the study's `dsmc`: every case needs the per-triangle part labels,
-# a paired first-hit-only run and independent seeds for the per-part error bars, none of which `dsmc` makes.
+# per-part error bars and a paired first-hit-only run, none of which `dsmc` makes. The bare base body's drag
+# (drag cost) is the study's own `dsmc` case of the base at the same surface and attitude.
 rule mesh_appendage:
     """One appendage configuration at one cant, united with its base body; per-triangle part labels."""
     input:
@@ -25,13 +26,15 @@ rule mesh_appendage:
 
 
 rule app_dsmc:
-    """One appendage case: DSMC with all reflections and with first hits only (paired), per-part drag from
-    independent seeds, the panel model (first hits, exact), and the bare base body."""
+    """One appendage case: DSMC with all reflections and with first hits only (paired), per-part drag with
+    error bars from the full run's batches, the panel model (first hits, exact), and the bare base body's
+    drag from the study's dsmc case."""
     input:
         mesh=f"{RESULTS}/meshes/app-{{app}}-c{{cant}}.stl",
         meta=f"{RESULTS}/meshes/app-{{app}}-c{{cant}}.json",
         base=app_base_stl,
         base_meta=app_base_json,
+        base_dsmc=app_base_dsmc,
         atmosphere=f"{RESULTS}/atmosphere.json",
     output:
         json=f"{RESULTS}/appendages/{{app}}/c{{cant}}_at{{alpha}}_g{{g}}_aoa{{aoa}}.json",
@@ -50,8 +53,6 @@ rule app_dsmc:
         particles=APP["particles"],
         seeds=APP["seeds"],
         variance_reduction=APP["variance_reduction"],
-        base_particles_share=APP["base_particles_share"],
-        base_variance_reduction=APP["base_variance_reduction"],
         seed=config["dsmc"]["seed"],
         batches=config["dsmc"]["batches"],
         wall_temperature_K=config["body"]["wall_temperature_K"],

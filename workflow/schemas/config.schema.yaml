@@ -587,31 +587,31 @@ properties:
         type: integer
         minimum: 1000
         default: 1000000
-        description: "particles of each appendage case's paired runs (all reflections / first hit only, same particles; drag, multiple-reflection share and their error bars from the batches); the per-part drag uses as many again, split over `appendages.seeds` independent runs, and the bare base body one run more"
+        description: "particles of each appendage case's paired runs (all reflections / first hit only, same particles; drag, multiple-reflection share, per-part drag and their error bars from the batches); with `appendages.seeds` >= 2 the per-part drag uses as many again, split over that many independent runs. The bare base body's drag comes from the study's `dsmc` case of the base (dsmc.target_cd_rel_stderr)"
       seeds:
         type: integer
-        minimum: 2
+        minimum: 0
         maximum: 64
-        default: 4
-        description: independent runs for the per-part drag error bars (the DSMC's per-triangle tally has no per-batch values)
+        default: 0
+        description: "0 (default): per-part drag error bars from the full run's own independent batch groups (`run_dsmc(face_groups=...)`, 16 at 32 batches; no extra run). >= 2: the former scheme, that many extra independent runs of `particles / seeds` each (same expectation, ~1.5 CPU s more per case at 1e6); 1 is refused"
       base_variance_reduction:
         type: array
         items: {type: string, enum: [wall, strata]}
         uniqueItems: true
         default: [wall, strata]
-        description: "variance reduction of the bare base body's run of each appendage case (the drag cost's reference; a convex body, where both techniques gain 2.4-9x in variance per particle); [] = the plain estimator"
+        description: "deprecated, ignored by the workflow: the bare base body's drag (the drag cost's reference) now comes from the study's own `dsmc` case of the base, which uses dsmc.variance_reduction; kept so that older configs still validate (vleo.study.appendage_study.run_case(base_variance_reduction=...) in the library)"
       base_particles_share:
         type: number
         exclusiveMinimum: 0
         maximum: 1
         default: 0.5
-        description: "the bare base body's run (drag cost) uses `appendages.particles` times this share; with `base_variance_reduction` the convex base body reaches the plain estimator's error bar with 2.4-9x fewer particles (docs/appendages.md, Variance reduction); 1.0 with [] gives the study before variance reduction"
+        description: "deprecated, ignored by the workflow: the bare base body's drag now comes from the study's own `dsmc` case of the base, run to dsmc.target_cd_rel_stderr (docs/appendages.md); kept so that older configs still validate (run_case(base_particles=...) in the library)"
       variance_reduction:
         type: array
         items: {type: string, enum: [wall, strata]}
         uniqueItems: true
         default: []
-        description: "unbiased variance reduction of the DSMC runs of an appendage case on its appendage mesh (all reflections, first hits only, per-part seeds; `run_dsmc(variance_reduction=...)`, docs/dsmc.md and docs/appendages.md): `wall` = the Rao-Blackwellised Maxwell-wall tally, `strata` = pilot + Neyman-allocated strata (the first-hit run reuses the full run's strata, so the pair stays paired); [] = the plain estimator. Default [] because on these non-convex meshes the gain is mixed (measured: [wall, strata] needs 2.4x fewer particles for the sweep's largest C_d error bar, but raises the C_d error bar of two-wing at cant 0 up to 2x in variance, the multiple-reflection share's up to 2.8x and, from 4 seeds, the fins' per-part drag 2-5x; `wall` alone 1.0-1.3x)"
+        description: "unbiased variance reduction of the DSMC runs of an appendage case on its appendage mesh (all reflections, first hits only, per-part seeds if any; `run_dsmc(variance_reduction=...)`, docs/dsmc.md and docs/appendages.md): `wall` = the Rao-Blackwellised Maxwell-wall tally, `strata` = pilot + Neyman-allocated strata (the first-hit run reuses the full run's strata, so the pair stays paired); [] = the plain estimator. Default [] because on these non-convex meshes the gain is mixed (measured: [wall, strata] needs 2.4x fewer particles for the sweep's largest C_d error bar, but raises the C_d error bar of two-wing at cant 0 up to 2x in variance, the multiple-reflection share's up to 2.8x and, from 4 seeds, the fins' per-part drag 2-5x; `wall` alone 1.0-1.3x)"
       margin_aoa_deg:
         type: number
         exclusiveMinimum: 0

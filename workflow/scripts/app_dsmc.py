@@ -1,4 +1,5 @@
-"""Adapter: one appendage case -> DSMC (all reflections, first hits only, per part), panel model, bare body."""
+"""Adapter: one appendage case -> DSMC (all reflections, first hits only, per part), panel model; the bare
+base body's drag from the study's dsmc case (input base_dsmc)."""
 
 from pathlib import Path
 
@@ -11,19 +12,19 @@ from vleo.study.appendage_study import run_case
 
 log = setup(snakemake, numba=True)
 w, p, inp = snakemake.wildcards, snakemake.params, snakemake.input
-meta, base_meta = read_json(inp.meta), read_json(inp.base_meta)
+meta, base_meta, base_dsmc = read_json(inp.meta), read_json(inp.base_meta), read_json(inp.base_dsmc)
 atm = Atmosphere.from_table(read_json(inp.atmosphere))
 surface = Surface(float(w.alpha), float(w.g), p.wall_temperature_K)
 row = run_case(load_mesh(inp.mesh), meta["face_part"], meta["part_names"], atm, surface, float(w.aoa),
                int(p.particles), int(p.seeds), int(p.seed), int(p.batches), rule_threads(snakemake),
                float(meta["a_ref_m2"]), base_mesh=load_mesh(inp.base), base_a_ref_m2=float(base_meta["a_ref_m2"]),
                variance_reduction=list(p.variance_reduction),  # docs/appendages.md, Variance reduction
-               base_particles=int(round(float(p.base_particles_share) * int(p.particles))),
-               base_variance_reduction=list(p.base_variance_reduction))
+               base_result=base_dsmc)
 row = dict(config=w.app, cant_deg=float(w.cant), base=Path(inp.base).stem,
            alpha_t=float(w.alpha), g=float(w.g), aoa_deg=float(w.aoa), a_ref_m2=float(meta["a_ref_m2"]),
            parts=list(meta["part_names"]), variance_reduction=list(p.variance_reduction),
-           base_variance_reduction=list(p.base_variance_reduction), **row)
+           part_error_source="seeds" if int(p.seeds) else "batches", base_dsmc=str(inp.base_dsmc),
+           base_variance_reduction=base_dsmc.get("variance_reduction", {}).get("techniques", []), **row)
 log.info("%s c%s at %s/%s aoa %s: drag %.6g +- %.2g N, panel %.6g N, MR %.3f +- %.3f %%, leaked %d, lost %d, %.1f s",
          w.app, w.cant, w.alpha, w.g, w.aoa, row["drag_dsmc_N"], row["drag_dsmc_stderr_N"], row["drag_panel_N"],
          row["multi_reflection_pct"], row["multi_reflection_stderr_pct"], row["leaked_particles"],

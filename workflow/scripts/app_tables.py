@@ -27,7 +27,7 @@ text = (
     "molecule's first hit only) / drag, from paired DSMC runs (same particles); panel_diff_pct: (drag − panel "
     "model) / drag, the panel model (vleo.aero, PICLas wall, straight-line shading, no re-hits) as the no-re-hit "
     "reference; first_hit_vs_panel_pct: DSMC first hits only / panel − 1 (the panel model's shading error). "
-    "Per-kind drag from independent seeds. Full columns: appendages.csv.\n\n"
+    "Per-kind drag ± the standard error of the full run's batch groups (or of appendages.seeds runs). Full columns: appendages.csv.\n\n"
     + to_markdown(show)
     + "\n## Least-drag cant per surface and attitude (DSMC; panel model's choice beside it)\n\n"
     + to_markdown(least)

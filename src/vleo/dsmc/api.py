@@ -132,6 +132,9 @@ class DsmcResult:
     surface: SurfaceTally | None = dc_field(default=None, repr=False)
     field: FlowField | None = dc_field(default=None, repr=False)
     profile: DragProfile | None = dc_field(default=None, repr=False)
+    # run_dsmc(face_groups=...) only: (samples, groups, 3) mean force per batch of each face group in each
+    # independent sample (one work slot = an equal share of the batches); None otherwise (not in the JSON)
+    group_batch_force_N: np.ndarray | None = dc_field(default=None, repr=False)
 
     def __getattr__(self, name):
         # only called when normal lookup fails: the flat names of settings and checks
@@ -318,13 +321,37 @@ def _stratify(tm, box, flux, inj, gas, wall, bvh, work, u, moment_point, n_parti
     return Injection(ks, fs, off, wgt, box.lo, box.hi, inj.drift, lo, hi, q0, q1), facts
 
 
+def _group_slots(batches, n_slots):
+    """Work slots of a run with face groups: the largest divisor of `batches` not above the usual count, so
+    that every slot (an independent sample of the group tally) holds the same number of batches; the usual
+    count itself whenever it divides `batches` (then nothing changes: 32 batches -> 16 slots)."""
+    for d in range(n_slots, 1, -1):
+        if batches % d == 0:
+            return d
+    return batches  # a prime batch count above MAX_SLOTS: one slot per batch
+
+
+def _group_batches(tallies, bvh, face_groups, batches):
+    """(slots, groups, 3): each slot's per-triangle impulse summed over the triangles of each group and
+    divided by the slot's batch count. The slots trace disjoint particle streams, so these are independent,
+    equally distributed samples whose mean is the group's force (the surface tally summed over the group)."""
+    lab = face_groups[bvh.tri_index]  # tallies.tri rows are in BVH triangle order
+    n_groups = int(face_groups.max()) + 1
+    tri = tallies.tri
+    out = np.empty((tri.shape[0], n_groups, 3))
+    for s in range(tri.shape[0]):
+        for c in range(3):
+            out[s, :, c] = np.bincount(lab, weights=tri[s, :, c], minlength=n_groups)
+    return out / (batches // tri.shape[0])
+
+
 def _mean_err(a, batches):
     """Batch mean and its standard error."""
     return a.mean(axis=0), a.std(axis=0, ddof=1) / np.sqrt(batches)
 
 
 def _reduce(tm, atm, bvh, frame, a_ref_m2, tallies, field_rec, profile_rec, prof_edges, settings, t_start,
-            trace_s) -> DsmcResult:
+            trace_s, face_groups=None) -> DsmcResult:
     """Batch tallies -> DsmcResult: wind-frame forces and coefficients with error bars, surface, profile
     and field maps, hit statistics and bookkeeping."""
     u, l_dir, s_dir = frame
@@ -373,7 +400,8 @@ def _reduce(tm, atm, bvh, frame, a_ref_m2, tallies, field_rec, profile_rec, prof
         cd_stderr=float(drag_err / (q * a_ref_m2)), cl=float(lift / (q * a_ref_m2)),
         cs=float(side / (q * a_ref_m2)), cda_m2=float(drag / q), cda_stderr_m2=float(drag_err / q),
         a_ref_m2=float(a_ref_m2), heat_W=float(tallies.heat.mean()), species_drag_N=species_drag,
-        settings=settings, checks=checks, batch_drag_N=drag_b, surface=surf, field=flow, profile=profile)
+        settings=settings, checks=checks, batch_drag_N=drag_b, surface=surf, field=flow, profile=profile,
+        group_batch_force_N=None if face_groups is None else _group_batches(tallies, bvh, face_groups, batches))
     checks.wall_s = time.perf_counter() - t_start
     return res
 
@@ -409,7 +437,7 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface | CllSurface | None, n_part
              bvh: Bvh | None = None, profile_bins: int = 50, convex_shortcut: bool = True,
              sideslip_deg: float = 0.0, wall_model: str | None = None, alpha_n: float | None = None,
              sigma_t: float | None = None, variance_reduction=None,
-             pilot_max_reflections: int | None = None) -> DsmcResult:
+             pilot_max_reflections: int | None = None, face_groups=None) -> DsmcResult:
     """Collisionless DSMC of `mesh` (trimesh.Trimesh, (vertices, faces) or a path) in the free stream `atm`
     with the wall `surface`: a `Surface(alpha_t, g)` (PICLas Maxwell wall) or a `CllSurface(alpha_n,
     sigma_t)` (Cercignani-Lampis-Lord, docs/cll.md). Equivalently wall_model="cll" with alpha_n, sigma_t
@@ -428,6 +456,11 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface | CllSurface | None, n_part
         run (max_reflections=1) given the cap of a full run with the same seed gets the same strata counts,
         hence the same particles and first hits as that run (paired runs, vleo.study.parts). The counts
         stay fixed before the run, so the estimate stays unbiased.
+    face_groups: optional non-negative integer label per triangle (mesh face order), e.g. the parts of an
+        appendage mesh: the result then also carries `group_batch_force_N`, the force of each group in
+        each independent sample of the run (work slot), for per-group error bars from one run
+        (vleo.study.parts.batch_part_drag). Costs slots x groups x 3 floats; every other number of the run
+        is unchanged whenever the usual slot count divides `batches` (32 batches: always).
     """
     t_start = time.perf_counter()
     surface = _resolve_surface(surface, wall_model, alpha_n, sigma_t)
@@ -457,6 +490,14 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface | CllSurface | None, n_part
     mesh_convex = is_convex(tm)
     convex = bool(convex_shortcut) and mesh_convex
     n_slots = _n_slots(batches, len(tm.faces))
+    if face_groups is not None:
+        face_groups = np.asarray(face_groups)
+        if face_groups.shape != (len(tm.faces),) or not np.issubdtype(face_groups.dtype, np.integer) \
+                or face_groups.min() < 0:
+            raise VleoInputError(f"face_groups must be one non-negative integer label per triangle "
+                                 f"({len(tm.faces)}), got shape {face_groups.shape} of {face_groups.dtype}")
+        face_groups = face_groups.astype(np.int64)
+        n_slots = _group_slots(batches, n_slots)
     nudge = 1e-9 * float(np.max(box.hi - box.lo))  # restart off the wall, relative to the box size
     work = Work(np.uint64(seed), n_per_batch, batches, n_slots, convex, nudge, int(max_reflections),
                 "wall" in techniques)
@@ -485,4 +526,4 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface | CllSurface | None, n_part
         wall_model=surface.model, alpha_n=None if cll is None else float(cll.alpha_n),
         sigma_t=None if cll is None else float(cll.sigma_t), variance_reduction=vr_facts)
     return _reduce(tm, atm, bvh, frame, a_ref_m2, tallies, field_rec, profile_rec, prof_edges, settings, t_start,
-                   trace_s)
+                   trace_s, face_groups)

@@ -91,20 +91,24 @@ def _with_vr(kw: dict, vr: tuple) -> dict:
 def run_case(mesh, face_part, names, atm, surface, aoa_deg: float, n_particles: int, n_seeds: int, seed: int,
              batches: int, threads: int, a_ref_m2: float, base_mesh=None, base_a_ref_m2: float | None = None,
              run=None, variance_reduction=None, base_particles: int | None = None,
-             base_variance_reduction=None) -> dict:
+             base_variance_reduction=None, base_result: dict | None = None) -> dict:
     """One appendage case: DSMC total drag, first-hit-only DSMC (paired, same particles) and the panel
-    model (first hits, no noise), per-part drag from `n_seeds` independent runs, bare-body drag.
+    model (first hits, no noise), per-part drag, bare-body drag.
 
     Error bars: drag and the multiple-reflection drag from the batches of one paired run (n_particles);
-    per-part drag from the n_seeds runs (n_particles // n_seeds each); panel-model quantities are exact,
-    so DSMC - panel carries the DSMC's error bar only.
+    per-part drag (and per kind of part, summed per sample) from the same full run's independent samples
+    (`run_dsmc(face_groups=...)`: one work slot each, 16 at 32 batches) when n_seeds is 0 / None, or, with
+    n_seeds >= 2, from n_seeds extra independent runs of n_particles // n_seeds each (the study before
+    issue 19's de-duplication; same expectation). Panel-model quantities are exact, so DSMC - panel
+    carries the DSMC's error bar only.
 
-    variance_reduction: techniques of vleo.dsmc.variance for every DSMC run of the case (None / (): the
-    plain estimator, numbers as before); unbiased for each run type (docs/appendages.md, Variance reduction).
-    base_particles, base_variance_reduction: particles and techniques of the bare base body's run (None: as
-    the case's); with both techniques the convex base body needs 2.4-9x fewer particles for the same error
-    bar, while stratifying the non-convex appendage meshes did not help (docs/appendages.md)."""
-    from vleo.study.parts import multiple_reflection_share, part_breakdown, part_forces
+    variance_reduction: techniques of vleo.dsmc.variance for every DSMC run of the case on the appendage
+    mesh (None / (): the plain estimator); unbiased for each run type (docs/appendages.md, Variance reduction).
+    Bare base body (drag cost): base_result, a DSMC result dict of the base at this surface and attitude
+    (the workflow passes the study's own results/dsmc/{base}/... JSON: drag_N, drag_stderr_N, n_particles),
+    or else one run of base_mesh here with base_particles (None: n_particles) and base_variance_reduction
+    (None: as the case's)."""
+    from vleo.study.parts import batch_part_drag, mean_stderr, multiple_reflection_share, part_breakdown
 
     if run is None:
         from vleo.dsmc.api import run_dsmc as run
@@ -114,10 +118,12 @@ def run_case(mesh, face_part, names, atm, surface, aoa_deg: float, n_particles: 
     if vr:  # only then, so that a plain case calls `run` exactly as before
         kw["variance_reduction"] = vr
     fp = np.asarray(face_part, np.int64)
+    n_parts = len(names)
+    from_seeds = bool(n_seeds)
     cache = {}
 
     def cached_run(m, a, s, n, **k):  # both comparisons below share one full-reflection run
-        key = (id(m), int(n), tuple(sorted(k.items())))
+        key = (id(m), int(n), tuple(sorted((kk, id(v) if isinstance(v, np.ndarray) else v) for kk, v in k.items())))
         if key not in cache:
             cache[key] = run(m, a, s, n, **k)
         return cache[key]
@@ -128,11 +134,25 @@ def run_case(mesh, face_part, names, atm, surface, aoa_deg: float, n_particles: 
         return float(pl.drag_N) if m is mesh else float(panel(m, atm, surface, aoa_deg).drag_N)
 
     common = dict(seed=int(seed), aoa_deg=float(aoa_deg), run=cached_run, **kw)
+    if not from_seeds:
+        common["face_groups"] = fp  # per-sample part forces of the full and the first-hit run
     mr = multiple_reflection_share(mesh, atm, surface, int(n_particles), face_part=fp, **common)
     mr_panel = multiple_reflection_share(mesh, atm, surface, int(n_particles), single_hit=panel_first_hits, **common)
-    pb = part_breakdown(mesh, fp, names, atm, surface, int(n_particles), n_seeds=int(n_seeds),
-                        seed=int(seed) + 1000, run=run, aoa_deg=float(aoa_deg), **kw)
-    panel_part = np.bincount(fp, weights=pl.panel_force_N @ flow_direction(aoa_deg), minlength=len(names))
+    if from_seeds:
+        pb = part_breakdown(mesh, fp, names, atm, surface, int(n_particles), n_seeds=int(n_seeds),
+                            seed=int(seed) + 1000, run=run, aoa_deg=float(aoa_deg), **kw)
+        from vleo.study.parts import part_forces
+
+        samples = np.stack([part_forces(r, fp, n_parts)["drag_N"] for r in pb.runs])
+        extra_runs, extra_leaked, extra_lost = int(n_seeds), pb.leaked_particles, pb.lost_particles
+    else:
+        full = next(r for r in cache.values() if r.reflection_cap != 1)
+        samples = _pad(batch_part_drag(full), n_parts)
+        extra_runs = extra_leaked = extra_lost = 0
+    part_d, part_e = mean_stderr(samples)
+    mr_samples = mr.get("part_mr_drag_samples_N")
+    mr_samples = None if mr_samples is None else _pad(mr_samples, n_parts)
+    panel_part = np.bincount(fp, weights=pl.panel_force_N @ flow_direction(aoa_deg), minlength=n_parts)
     d1, d1e = mr["single_hit_drag_N"], mr["single_hit_drag_stderr_N"]
     row = {
         "drag_dsmc_N": mr["drag_N"], "drag_dsmc_stderr_N": mr["drag_stderr_N"],
@@ -148,29 +168,39 @@ def run_case(mesh, face_part, names, atm, surface, aoa_deg: float, n_particles: 
         "first_hit_vs_panel_pct": 100.0 * (d1 / float(pl.drag_N) - 1.0),
         "first_hit_vs_panel_stderr_pct": 100.0 * d1e / float(pl.drag_N),
         "mr_particle_fraction": mr["multiple_reflection_fraction"],
-        # every run of the case: the full and the first-hit run (cache) and the per-part seeds
-        "leaked_particles": sum(int(r.leaked_particles) for r in cache.values()) + pb.leaked_particles,
-        "lost_particles": sum(int(r.lost_particles) for r in cache.values()) + pb.lost_particles,
-        "n_particles": int(n_particles), "n_seeds": int(n_seeds), "n_runs": len(cache) + int(n_seeds),
+        # every run of the case: the full and the first-hit run (cache), and the per-part seeds if any
+        "leaked_particles": sum(int(r.leaked_particles) for r in cache.values()) + extra_leaked,
+        "lost_particles": sum(int(r.lost_particles) for r in cache.values()) + extra_lost,
+        "n_particles": int(n_particles),
+        # independent samples behind the per-part error bars: the seeds, or the full run's work slots
+        "n_seeds": int(len(samples)),
+        "n_runs": len(cache) + extra_runs,
     }
     for i, name in enumerate(names):
         if name in KINDS:
             continue  # "body": its kind's columns below
-        row[f"drag_{name}_N"] = float(pb.drag_N[i])
-        row[f"drag_{name}_stderr_N"] = float(pb.drag_stderr_N[i])
+        row[f"drag_{name}_N"] = float(part_d[i])
+        row[f"drag_{name}_stderr_N"] = float(part_e[i])
         row[f"mr_drag_{name}_N"] = float(mr["part_mr_drag_N"][i])
         row[f"drag_panel_{name}_N"] = float(panel_part[i])
     # per kind of part (body, wing, fin, boom: the labels' names without their index), error bars from the
-    # same seeds (the parts of one run are correlated, so the kind's runs are summed before the error)
-    per_run = np.stack([part_forces(r, fp, len(names))["drag_N"] for r in pb.runs])
+    # same samples (the parts of one sample are correlated, so the kind's parts are summed before the error)
     for kind in KINDS:
         idx = [i for i, n in enumerate(names) if part_kind(n) == kind]
-        tot = per_run[:, idx].sum(axis=1) if idx else np.zeros(len(pb.runs))
+        tot = samples[:, idx].sum(axis=1)
         row[f"drag_{kind}_N"] = float(tot.mean())
         row[f"drag_{kind}_stderr_N"] = float(tot.std(ddof=1) / np.sqrt(len(tot)))
         row[f"drag_panel_{kind}_N"] = float(panel_part[idx].sum()) if idx else 0.0
         row[f"mr_drag_{kind}_N"] = float(np.asarray(mr["part_mr_drag_N"])[idx].sum()) if idx else 0.0
-    if base_mesh is not None:
+        if mr_samples is not None:  # paired per-sample differences: the re-hits' error bar per kind
+            row[f"mr_drag_{kind}_stderr_N"] = float(mean_stderr(mr_samples[:, idx].sum(axis=1))[1])
+    if base_result is not None:
+        row.update(drag_base_dsmc_N=float(base_result["drag_N"]),
+                   drag_base_dsmc_stderr_N=float(base_result["drag_stderr_N"]),
+                   drag_base_panel_N=float(panel(base_mesh, atm, surface, aoa_deg).drag_N)
+                   if base_mesh is not None else float("nan"),
+                   n_base_particles=int(base_result["n_particles"]))
+    elif base_mesh is not None:
         n_base = int(n_particles if base_particles is None else base_particles)
         base = run(base_mesh, atm, surface, n_base, seed=int(seed) + 2000, aoa_deg=float(aoa_deg),
                    **_with_vr(dict(kw, a_ref_m2=float(base_a_ref_m2)),
@@ -181,6 +211,12 @@ def run_case(mesh, face_part, names, atm, surface, aoa_deg: float, n_particles: 
         row["lost_particles"] += int(base.lost_particles)
     row["wall_s"] = time.perf_counter() - t0
     return row
+
+
+def _pad(samples, n_parts: int) -> np.ndarray:
+    """(samples, n_parts): zero columns for labels past the last one that has triangles."""
+    a = np.asarray(samples, float)
+    return np.pad(a, ((0, 0), (0, max(0, n_parts - a.shape[1]))))
 
 
 def static_margin(mesh, atm, surface, aoa_deg: float, length_m: float) -> dict:

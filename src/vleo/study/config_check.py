@@ -199,15 +199,14 @@ def _appendage_errors(app: dict | None, batches: int, length_m: float) -> list[s
     if sp and sp.get("config") not in configs:
         errors.append(f"appendages.species.config {sp.get('config')!r} is not in appendages.configs")
     n_min = 7 * 6 * int(batches)  # species x injection faces x batches
-    if app.get("fly") and app.get("particles", n_min) // max(int(app.get("seeds", 1)), 1) < n_min:
-        errors.append(f"appendages.particles / appendages.seeds = {app['particles'] // app['seeds']} is below "
-                      f"{n_min} (7 species x 6 injection faces x dsmc.batches): the per-part runs cannot start")
-    share = app.get("base_particles_share", 1.0)
-    if app.get("fly") and isinstance(share, (int, float)) and math.isfinite(share) \
-            and int(round(share * app.get("particles", n_min))) < n_min:
-        errors.append(f"appendages.base_particles_share = {share!r} leaves "
-                      f"{int(round(share * app['particles']))} particles for the bare base body, below {n_min} "
-                      f"(7 species x 6 injection faces x dsmc.batches): its run cannot start")
+    seeds = int(app.get("seeds", 0))
+    if seeds == 1:
+        errors.append("appendages.seeds = 1: use 0 (per-part error bars from the full run's batches) or >= 2 "
+                      "(that many extra independent runs); one run gives no error bar")
+    if app.get("fly") and app.get("particles", n_min) // max(seeds, 1) < n_min:
+        key = "appendages.particles" if seeds < 2 else "appendages.particles / appendages.seeds"
+        errors.append(f"{key} = {app['particles'] // max(seeds, 1)} is below {n_min} (7 species x 6 injection "
+                      f"faces x dsmc.batches): the runs cannot start")
     return errors
 
 

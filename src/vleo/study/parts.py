@@ -1,11 +1,14 @@
 """Per-part force breakdown of a DSMC run, and the multiple-reflection share of the drag.
 
 The DSMC tallies the momentum delivered to every triangle (`DsmcResult.surface.force`, mesh face order) as a
-mean over its batches, without per-batch values. The breakdown therefore takes its error bars from
-`n_seeds` independent runs (different seeds, N / n_seeds particles each): the per-part mean is the mean of
-the runs, its error bar the standard error over the runs (ddof = 1; with 8 seeds the error bar itself is
-uncertain by about +-27 %). The parts' forces are sums of disjoint triangle sets, so they add up to the
-sum over all triangles, which is the run's total force to rounding.
+mean over its batches. Error bars per part come from one run: `run_dsmc(face_groups=labels)` also returns
+the parts' forces in each of its independent samples (work slots, an equal share of the batches each:
+16 samples at 32 batches), and `batch_part_drag` / `mean_stderr` give the mean and its standard error
+(ddof = 1; with 16 samples the error bar itself is uncertain by about +-18 %). Sums over parts (a kind of
+part) are taken per sample before the error bar, so the parts' correlation is kept. The older
+`part_breakdown` takes them from `n_seeds` independent runs instead (same expectation, more runs).
+The parts' forces are sums of disjoint triangle sets, so they add up to the sum over all triangles, which
+is the run's total force to rounding, in every sample as in the mean.
 
 Moments per part are taken about the run's moment point with the force of each triangle applied at its
 centroid (the tally has no per-triangle moment); for the total, the DSMC's exact hit-point moment is given
@@ -39,6 +42,21 @@ def part_forces(result, face_part, n_parts: int | None = None) -> dict:
     np.add.at(moment, lab, np.cross(arm, f))
     u, l_dir = flow_direction(result.aoa_deg), lift_direction(result.aoa_deg)
     return {"force_N": force, "drag_N": force @ u, "lift_N": force @ l_dir, "moment_Nm": moment}
+
+
+def batch_part_drag(result, aoa_deg: float | None = None) -> np.ndarray:
+    """(samples, parts) drag of each face group in each independent sample of a run made with
+    `run_dsmc(face_groups=...)`; the mean over axis 0 equals `part_forces(result, labels)["drag_N"]`."""
+    gb = getattr(result, "group_batch_force_N", None)
+    if gb is None:
+        raise VleoInputError("the DSMC result has no per-sample group forces: run it with face_groups=labels")
+    return np.asarray(gb) @ flow_direction(result.aoa_deg if aoa_deg is None else aoa_deg)
+
+
+def mean_stderr(samples) -> tuple[np.ndarray, np.ndarray]:
+    """Mean over axis 0 of independent samples and its standard error (ddof = 1)."""
+    a = np.asarray(samples, float)
+    return a.mean(axis=0), a.std(axis=0, ddof=1) / np.sqrt(len(a))
 
 
 @dataclass
@@ -137,7 +155,8 @@ def multiple_reflection_share(mesh, atm, surface, n_particles: int, seed: int = 
     references differ where shadows matter: see docs/appendages.md, Validation.
 
     face_part (labels per triangle, optional, DSMC single-hit only): also `part_mr_drag_N`, the change of
-    each part's drag from the re-hits (no error bar; the per-triangle tally has no per-batch values).
+    each part's drag from the re-hits, and, when both runs were made with `face_groups` (pass it in run_kw),
+    `part_mr_drag_samples_N` (samples, parts), the paired per-sample differences behind its error bar.
 
     Returns drag_N (+- stderr), single_hit_drag_N (+- stderr, 0 for a callable),
     mr_drag_N = drag - single-hit drag (+- stderr),
@@ -166,6 +185,9 @@ def multiple_reflection_share(mesh, atm, surface, n_particles: int, seed: int = 
             n_parts = int(np.max(face_part)) + 1
             out["part_mr_drag_N"] = (part_forces(full, face_part, n_parts)["drag_N"]
                                      - part_forces(one, face_part, n_parts)["drag_N"])
+            if getattr(full, "group_batch_force_N", None) is not None \
+                    and getattr(one, "group_batch_force_N", None) is not None:
+                out["part_mr_drag_samples_N"] = batch_part_drag(full) - batch_part_drag(one)
     else:
         d1 = float(single_hit(mesh))
         out.update(single_hit_drag_N=d1, single_hit_drag_stderr_N=0.0,
