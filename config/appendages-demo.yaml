@@ -7,7 +7,7 @@ appendages:
   surfaces: [0.95, 0.20, 0.00]
   aoa_deg: [0]
   particles: 200000
-  seeds: 4
+  seeds: 4                       # the per-part scheme of the documented run (0: from the batches)
   field: ["two-wing:0:0.95"]
 dsmc:
   field_particles: 400000
