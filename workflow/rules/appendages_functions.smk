@@ -46,8 +46,8 @@ def app_base_json(wildcards):
 
 
 def app_base_dsmc(wildcards):
-    """The bare base body's case of the study's own `dsmc` rule at this case's surface and attitude: one run
-    per (base, surface, attitude), shared by every configuration and cant on that base."""
+    """The bare base body's study DSMC case (results/dsmc) at this case's surface and attitude: one run per
+    (base, surface, attitude), shared by every configuration and cant on that base."""
     base = APP["configs"][wildcards.app]["base"]
     return f"{RESULTS}/dsmc/{base}/at{wildcards.alpha}_g{wildcards.g}_aoa{wildcards.aoa}.json"
 
