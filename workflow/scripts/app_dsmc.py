@@ -3,7 +3,7 @@ base body's drag from the study's dsmc case (input base_dsmc)."""
 
 from pathlib import Path
 
-from vleo.dsmc import load_mesh
+from vleo.dsmc import read_dsmc_mesh
 from vleo.io import read_json, write_json
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.surface import Surface
@@ -15,9 +15,9 @@ w, p, inp = snakemake.wildcards, snakemake.params, snakemake.input
 meta, base_meta, base_dsmc = read_json(inp.meta), read_json(inp.base_meta), read_json(inp.base_dsmc)
 atm = Atmosphere.from_table(read_json(inp.atmosphere))
 surface = Surface(float(w.alpha), float(w.g), p.wall_temperature_K)
-row = run_case(load_mesh(inp.mesh), meta["face_part"], meta["part_names"], atm, surface, float(w.aoa),
+row = run_case(read_dsmc_mesh(inp.mesh), meta["face_part"], meta["part_names"], atm, surface, float(w.aoa),
                int(p.particles), int(p.seeds), int(p.seed), int(p.batches), rule_threads(snakemake),
-               float(meta["a_ref_m2"]), base_mesh=load_mesh(inp.base), base_a_ref_m2=float(base_meta["a_ref_m2"]),
+               float(meta["a_ref_m2"]), base_mesh=read_dsmc_mesh(inp.base), base_a_ref_m2=float(base_meta["a_ref_m2"]),
                variance_reduction=list(p.variance_reduction),  # docs/appendages.md, Variance reduction
                base_result=base_dsmc)
 row = dict(config=w.app, cant_deg=float(w.cant), base=Path(inp.base).stem,
