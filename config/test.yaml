@@ -57,7 +57,7 @@ appendages:                      # one configuration, two cants, two surfaces, a
   seeds: 4
   field: ["two-wing:0:0.95"]
   species: {config: two-wing, cant_deg: 0, surface: 0.95, species: [O, He, H]}
-freeform:                        # one design per kind of surface, coarse polytope, one start
+freeform:                        # one design per kind of surface, coarse polytope, one start, a payload box
   surfaces: [0.95, 0.00]
   n_polar: 4
   n_azimuth: 8
@@ -65,3 +65,4 @@ freeform:                        # one design per kind of surface, coarse polyto
   resolutions: [[3, 8], [4, 8]]
   resolution_surfaces: [0.95]
   resolution_symmetries: [axisymmetric, quad]
+  payload: {box: [0.3, 0.06, 0.06]}  # must fit inside each body (tests/test_workflow_freeform.py)

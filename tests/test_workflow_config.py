@@ -83,36 +83,57 @@ def test_one_adapter_convention():
 
 # --- values that pass the schema but cannot run: `snakemake -n` stops, naming the key ---
 
-@pytest.fixture(scope="module")
-def dry_workdir(tmp_path_factory):
-    import shutil
+def _merge(base: dict, over: dict) -> dict:
+    """Snakemake's merge of a later --configfile over the earlier ones (nested dicts merged key by key)."""
+    for key, value in over.items():
+        if isinstance(value, dict) and isinstance(base.get(key), dict):
+            _merge(base[key], value)
+        else:
+            base[key] = value
+    return base
 
-    work = tmp_path_factory.mktemp("dry")
-    for item in ("Snakefile", "workflow", "config", "profiles"):
-        src = ROOT / item
-        (shutil.copytree if src.is_dir() else shutil.copy)(src, work / item)
-    return work
 
-
-@pytest.mark.slow
-@pytest.mark.parametrize("override, needle", [
+DRY_RUN_STOPS = [
     ("grid: {surfaces: [.nan]}", "grid.surfaces[0] must be a finite number"),
     ("body: {mass_kg: .inf}", "body.mass_kg must be a finite number"),
     ("grid: {shapes: []}", "grid.shapes is empty"),
     ("dsmc: {min_particles: 200000, max_particles: 100000}", "dsmc.min_particles (200000) is larger than dsmc.max_particles"),
     ("atmosphere: {msis: {date: notadate}}", "atmosphere.msis.date must be an ISO 8601 date"),
     ("grid: {surfaces: [0.955]}", "grid.surfaces[0] = 0.955 has more than two decimals"),
-])
-def test_dry_run_stops_on_values_that_would_fail_later(dry_workdir, tmp_path, override, needle):
+]
+
+
+@pytest.mark.parametrize("override, needle", DRY_RUN_STOPS)
+def test_values_that_would_fail_later_are_named_by_the_cross_checks(override, needle):
+    """What the Snakefile does before any job, in-process: the configfiles merged in order (config.yaml,
+    test.yaml, the override), validate() (defaults filled), then the cross-checks of preflight()."""
+    from vleo.study.config_check import check_config
+
+    cfg = _config()
+    for layer in (yaml.safe_load((ROOT / "config/test.yaml").read_text()), yaml.safe_load(override)):
+        _merge(cfg, layer)
+    validate(cfg, SCHEMA)  # passes the schema ...
+    assert any(needle in e for e in check_config(cfg)), check_config(cfg)  # ... but not the cross-checks
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("override, needle", [DRY_RUN_STOPS[3]])
+def test_dry_run_stops_on_values_that_would_fail_later(tmp_path, override, needle):
+    """The same through the Snakefile (one case: the wiring; every value is checked in-process above):
+    `snakemake -n` exits 2 with the message, before any job."""
     import subprocess
     import sys
 
+    from workflow_study import copy_study
+
+    work = copy_study(tmp_path / "study")
     bad = tmp_path / "bad.yaml"
     bad.write_text(override + "\n")
     res = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--configfile", "config/test.yaml", str(bad)],
-                         cwd=dry_workdir, capture_output=True, text=True, timeout=300)
-    assert res.returncode != 0
+                         cwd=work, capture_output=True, text=True, timeout=300)
+    assert res.returncode == 2, (res.stdout + res.stderr)[-2000:]
     assert needle in res.stdout + res.stderr, (res.stdout + res.stderr)[-2000:]
+    assert not (work / "results").exists()
 
 
 def test_cross_checks_accept_the_shipped_configs():

@@ -1,8 +1,6 @@
 """The whole workflow on config/test.yaml in a temporary directory: every case present, no NaN, error bars."""
 import json
-import shutil
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -10,11 +8,9 @@ import pandas as pd
 import pytest
 import yaml
 from snakemake.utils import validate
+from workflow_study import ROOT, SNAKEMAKE, copy_finished_study
 
 from vleo.study.grid import freeform_cases, study_cases
-
-ROOT = Path(__file__).resolve().parents[1]
-SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 
 
 def _merged_config():
@@ -27,15 +23,10 @@ def _merged_config():
 
 
 @pytest.fixture(scope="module")
-def workdir(tmp_path_factory):
-    work = tmp_path_factory.mktemp("study")
-    for item in ("Snakefile", "workflow", "config", "profiles"):
-        src = ROOT / item
-        (shutil.copytree if src.is_dir() else shutil.copy)(src, work / item)
-    res = subprocess.run(SNAKEMAKE + ["-j2", "--configfile", "config/test.yaml"], cwd=work,
-                         capture_output=True, text=True, timeout=1200)
-    assert res.returncode == 0, res.stderr[-4000:]
-    return work
+def workdir(test_study):
+    """The session's one run of config/test.yaml (tests/conftest.py): these tests only read it; the ones that
+    rerun something work on a copy (copy_finished_study)."""
+    return test_study
 
 
 def test_all_cases_table_complete(workdir):
@@ -229,15 +220,16 @@ def test_decay_lifetimes_every_body_and_scenario(workdir):
     assert "Spearman" in ranking and ranking.count("|") > 20
 
 
-def test_nothing_left_to_do_and_config_change_reruns_only_dependents(workdir):
+def test_nothing_left_to_do_and_config_change_reruns_only_dependents(workdir, tmp_path):
     dry = subprocess.run(SNAKEMAKE + ["-n", "--configfile", "config/test.yaml"], cwd=workdir,
                          capture_output=True, text=True)
     assert dry.returncode == 0 and "Nothing to be done" in dry.stdout + dry.stderr
     # a new mass changes beta and lifetime, not the drag: no optimisation, mesh or DSMC job reruns
     cfg = yaml.safe_load((workdir / "config/test.yaml").read_text())
     cfg["body"] = {"mass_kg": 5.0}
-    (workdir / "config/changed.yaml").write_text(yaml.safe_dump(cfg))
-    dry = subprocess.run(SNAKEMAKE + ["-n", "--configfile", "config/changed.yaml"], cwd=workdir,
+    changed = tmp_path / "changed.yaml"  # outside the shared study directory
+    changed.write_text(yaml.safe_dump(cfg))
+    dry = subprocess.run(SNAKEMAKE + ["-n", "--configfile", str(changed)], cwd=workdir,
                          capture_output=True, text=True)
     out = dry.stdout + dry.stderr
     assert dry.returncode == 0, out[-3000:]
@@ -251,13 +243,16 @@ def test_nothing_left_to_do_and_config_change_reruns_only_dependents(workdir):
                 "mesh_freeform"} & set(jobs)
 
 
-def test_single_case_rebuilds_alone(workdir):
+def test_single_case_rebuilds_alone(workdir, tmp_path):
+    work = copy_finished_study(workdir, tmp_path / "study")
     target = "results/dsmc/ring2/at0.95_g0.95_aoa0.json"
-    (workdir / target).unlink()
-    res = subprocess.run(SNAKEMAKE + ["-j1", target, "--configfile", "config/test.yaml"], cwd=workdir,
+    (work / target).unlink()
+    res = subprocess.run(SNAKEMAKE + ["-j1", target, "--configfile", "config/test.yaml"], cwd=work,
                          capture_output=True, text=True, timeout=600)
     assert res.returncode == 0, res.stderr[-3000:]
-    assert (workdir / target).exists()
+    assert (work / target).exists()
+    # the same seed and budget: the rebuilt case is the shared run's, bit for bit
+    assert json.loads((work / target).read_text())["drag_N"] == json.loads((workdir / target).read_text())["drag_N"]
 
 
 def test_typo_in_config_fails_before_any_job(workdir, tmp_path):
@@ -293,19 +288,40 @@ def _tables(results: Path) -> dict:
     return out
 
 
+def _running_outputs(work: Path) -> set[str]:
+    """Outputs of the jobs running now: Snakemake's incomplete markers (.snakemake/incomplete/, one file per
+    output, named by the URL-safe base64 of its path, split into '@'-prefixed folders when long)."""
+    import base64
+
+    root, found = work / ".snakemake/incomplete", set()
+    for marker in root.rglob("*") if root.is_dir() else ():
+        if marker.is_file():
+            name = "".join(part.lstrip("@") for part in marker.relative_to(root).parts)
+            try:
+                found.add(base64.urlsafe_b64decode(name).decode())
+            except (ValueError, UnicodeDecodeError):
+                pass  # not a marker (Snakemake's own bookkeeping files)
+    return found
+
+
 @pytest.mark.slow
 def test_sigkill_mid_dsmc_then_same_command_finishes_like_a_clean_run(workdir, tmp_path):
     """A SIGKILL (or a crashed machine) mid-DSMC leaves Snakemake's lock behind; the README's "run the same
-    command again" must finish, with tables identical to the clean run's (README, interrupted runs)."""
+    command again" must finish, with tables identical to the clean run's (README, interrupted runs).
+
+    Starts from a copy of the finished shared run with the DSMC cases of the reference and ring (2) removed (the
+    same rule, seeds and budgets as every case): those and everything downstream of them rerun, are killed
+    mid-DSMC, and rerun again; the tables must equal the clean run's bit for bit."""
     import os
     import signal
     import time
 
-    work = tmp_path / "killed"
-    work.mkdir()
-    for item in ("Snakefile", "workflow", "config", "profiles"):
-        src = ROOT / item
-        (shutil.copytree if src.is_dir() else shutil.copy)(src, work / item)
+    work = copy_finished_study(workdir, tmp_path / "killed")
+    removed = sorted(str(p.relative_to(work)) for body in ("reference", "ring2")
+                     for p in (work / "results/dsmc" / body).glob("*.json"))
+    assert len(removed) >= 4, removed
+    for path in removed:
+        (work / path).unlink()
     cmd = SNAKEMAKE + ["-j2", "--configfile", "config/test.yaml"]
     proc = subprocess.Popen(cmd, cwd=work, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                             start_new_session=True)
@@ -314,12 +330,11 @@ def test_sigkill_mid_dsmc_then_same_command_finishes_like_a_clean_run(workdir, t
         while True:
             assert proc.poll() is None, "the run finished before it could be killed"
             assert time.time() < deadline, "no DSMC job started"
-            done = list((work / "results/dsmc").glob("*/*.json"))
-            incomplete = work / ".snakemake/incomplete"
-            running = incomplete.is_dir() and any(incomplete.iterdir())
-            if len(done) >= 2 and running:
+            done = [p for p in removed if (work / p).exists()]
+            dsmc_running = {p for p in _running_outputs(work) if p.startswith("results/dsmc/")}
+            if len(done) >= 2 and dsmc_running:
                 break
-            time.sleep(0.1)
+            time.sleep(0.05)
     finally:
         os.killpg(proc.pid, signal.SIGKILL)  # the whole run, jobs included, as a crash would
         proc.wait()

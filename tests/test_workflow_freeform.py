@@ -1,30 +1,21 @@
-"""The free-form part of the workflow on a cut-down config/test.yaml: optimise -> mesh -> the study's dsmc and
-lifetime rules -> freeform_designs table, figure and resolution table; the DSMC is the judge of the panel model
-the optimiser used. Bad freeform config stops `snakemake -n` naming the value, before any job."""
+"""The free-form part of the workflow, from the session's one run of config/test.yaml (tests/conftest.py):
+optimise -> mesh -> the study's dsmc and lifetime rules -> freeform_designs table, figure and resolution table;
+the DSMC is the judge of the panel model the optimiser used. Bad freeform config stops `snakemake -n` naming
+the value, before any job."""
 import json
-import shutil
 import subprocess
-import sys
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
 import trimesh
+from workflow_study import SNAKEMAKE, copy_study
 
-ROOT = Path(__file__).resolve().parents[1]
-SNAKEMAKE = [sys.executable, "-m", "snakemake"]
-# Over config/test.yaml: one paper-objective design and the reference to compare with at 0.95, no rings, no other
-# objectives (the study's full comparison is the same code on more rows); free-form bodies at a diffuse and a
-# fully specular surface, each holding a payload box, and a two-level resolution study.
-SMALL = """\
-grid: {surfaces: [0.95], shapes: [a], tails: [25], rings: [], ring_surfaces: [], aoa_bodies: [reference]}
-better_designs: {objectives: []}
-freeform: {surfaces: [0.95, 0.00], resolutions: [[3, 8], [4, 8]], resolution_surfaces: [0.95],
-           resolution_symmetries: [axisymmetric, quad], payload: {box: [0.3, 0.06, 0.06]}}
-"""
-TARGETS = ["results/tables/freeform_designs.csv", "results/figures/freeform_views.png",
-           "results/tables/freeform_resolution.csv"]
+from vleo.study.freeform_table import ROLES
+
+# config/test.yaml's free-form block: bodies at a diffuse and a fully specular surface, each holding this payload
+# box, and a two-level resolution study per symmetry (the test's grid around them is the study's reduced grid).
+PAYLOAD = [0.3, 0.06, 0.06]
 # The panel model is the DSMC's own wall kernel integrated exactly, and a convex body has no re-hits, so the two
 # drags differ only by the DSMC's noise: |panel - DSMC| < K_SIGMA standard errors (two cases: a false alarm at
 # 4 sigma has probability ~1e-4).
@@ -37,21 +28,9 @@ def _inside_hull(mesh, points, tol=1e-9):
     return bool(((points[:, None, :] - c[None]) * n[None]).sum(axis=2).max() <= tol)
 
 
-def _copy_study(work: Path):
-    for item in ("Snakefile", "workflow", "config", "profiles"):
-        src = ROOT / item
-        (shutil.copytree if src.is_dir() else shutil.copy)(src, work / item)
-
-
 @pytest.fixture(scope="module")
-def workdir(tmp_path_factory):
-    work = tmp_path_factory.mktemp("freeform")
-    _copy_study(work)
-    (work / "small.yaml").write_text(SMALL)
-    res = subprocess.run(SNAKEMAKE + TARGETS + ["-j2", "--configfile", "config/test.yaml", "small.yaml"], cwd=work,
-                         capture_output=True, text=True, timeout=900)
-    assert res.returncode == 0, res.stderr[-4000:]
-    return work
+def workdir(test_study):
+    return test_study  # read only
 
 
 def test_freeform_table_rows_and_columns(workdir):
@@ -61,8 +40,22 @@ def test_freeform_table_rows_and_columns(workdir):
         assert col in table.columns, col
     ff = table[table["objective"] == "freeform"].set_index("design")
     assert set(ff.index) == {"freeform-t0-s0.95", "freeform-t0-s0.00"}
-    at95 = table[table["alpha_t"] == 0.95]
-    assert set(at95["design"]) == {"freeform-t0-s0.95", "opt-a-t25-s0.95", "reference"}
+    # at 0.95 every role is flown: each non-free-form row is the longest-lived aligned case of its kind there
+    at95 = table[table["alpha_t"] == 0.95].set_index("role")["design"]
+    assert list(at95.index) == list(ROLES)
+    cases = pd.read_csv(workdir / "results/tables/all_cases.csv")
+    cases = cases[(cases["alpha_t"] == 0.95) & (cases["g"] == 0.95) & (cases["aoa_deg"] == 0)]
+    own = cases["body_id"].str.endswith("-s0.95") | cases["body_id"].str.contains("-s0.95-")
+
+    def longest(rows):
+        return rows.loc[rows["lifetime_d"].idxmax(), "body_id"]
+
+    opt = cases[(cases["body"] == "optimised") & own]
+    assert at95["free-form optimum"] == "freeform-t0-s0.95"
+    for obj in ("paper", "body", "piclas"):
+        assert at95[f"best {obj} objective"] == longest(opt[opt["objective"] == obj]), obj
+    assert at95["best ring"] == longest(cases[cases["body"].astype(str).str.startswith("ring")])
+    assert at95["reference"] == "reference"
     assert (table["dlifetime_stderr_pct"] > 0).all() or (table["design"] == "reference").any()
     # the free-form rows went through the same lifetime rule: beta = m / (Cd A_ref) as in every record
     rec = json.loads((workdir / "results/lifetime/freeform-t0-s0.95/at0.95_g0.95_aoa0.json").read_text())
@@ -92,9 +85,10 @@ def test_freeform_meshes_meet_the_constraints(workdir):
         assert facts["hull_volume_excess"] < 1e-6  # convex: the panel model is exact
         # the payload box (centred on the flow axis, mid-length) lies inside the flown body
         design = json.loads((workdir / f"results/freeform/{body}.json").read_text())
-        assert design["spec"]["payload"] == {"box": [0.3, 0.06, 0.06]}
+        assert design["spec"]["payload"] == {"box": PAYLOAD}
         mesh = trimesh.load(workdir / f"results/meshes/{body}.stl")
-        corners = np.array([[x, y, z] for x in (-0.15, 0.15) for y in (-0.03, 0.03) for z in (-0.03, 0.03)])
+        lx, ly, lz = (0.5 * v for v in PAYLOAD)
+        corners = np.array([[x, y, z] for x in (-lx, lx) for y in (-ly, ly) for z in (-lz, lz)])
         corners[:, 0] += 0.5 * facts["length_m"]
         assert _inside_hull(mesh, corners), body  # convex: inside = below every face plane
     table = pd.read_csv(workdir / "results/tables/freeform_designs.csv")
@@ -114,7 +108,7 @@ def test_freeform_meshes_meet_the_constraints(workdir):
     ("freeform: {symmetry: quad, n_azimuth: 10}", "n_azimuth a multiple of 4, got 10", 2),
 ])
 def test_bad_freeform_config_stops_before_any_job(tmp_path, override, needle, code):
-    _copy_study(tmp_path)
+    copy_study(tmp_path)
     (tmp_path / "bad.yaml").write_text(override + "\n")
     res = subprocess.run(SNAKEMAKE + ["-n", "--configfile", "config/test.yaml", "bad.yaml"], cwd=tmp_path,
                          capture_output=True, text=True, timeout=300)
