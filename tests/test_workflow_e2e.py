@@ -309,28 +309,29 @@ def test_sigkill_mid_dsmc_then_same_command_finishes_like_a_clean_run(workdir, t
     """A SIGKILL (or a crashed machine) mid-DSMC leaves Snakemake's lock behind; the README's "run the same
     command again" must finish, with tables identical to the clean run's (README, interrupted runs).
 
-    Starts from a copy of the finished shared run with the DSMC cases of the reference and ring (2) removed (the
-    same rule, seeds and budgets as every case): those and everything downstream of them rerun, are killed
-    mid-DSMC, and rerun again; the tables must equal the clean run's bit for bit."""
+    Starts from a copy of the finished shared run: the killed run recomputes the DSMC cases of the reference and
+    ring (2) and everything downstream of them (--forcerun; the same rule, seeds and budgets as every case) and
+    is killed mid-DSMC; the README's command then finishes it, and the tables must equal the clean run's bit for
+    bit. (Snakemake does not rerun a deleted intermediate file whose dependents are up to date, hence
+    --forcerun rather than deleting the records.)"""
     import os
     import signal
     import time
 
     work = copy_finished_study(workdir, tmp_path / "killed")
-    removed = sorted(str(p.relative_to(work)) for body in ("reference", "ring2")
-                     for p in (work / "results/dsmc" / body).glob("*.json"))
-    assert len(removed) >= 4, removed
-    for path in removed:
-        (work / path).unlink()
+    forced = sorted(str(p.relative_to(work)) for body in ("reference", "ring2")
+                    for p in (work / "results/dsmc" / body).glob("*.json"))
+    assert len(forced) >= 4, forced
     cmd = SNAKEMAKE + ["-j2", "--configfile", "config/test.yaml"]
-    proc = subprocess.Popen(cmd, cwd=work, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            start_new_session=True)
+    start = time.time()
+    proc = subprocess.Popen(cmd + ["--forcerun", *forced], cwd=work, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, start_new_session=True)
     deadline = time.time() + 900
     try:
         while True:
             assert proc.poll() is None, "the run finished before it could be killed"
             assert time.time() < deadline, "no DSMC job started"
-            done = [p for p in removed if (work / p).exists()]
+            done = [p for p in forced if (work / p).exists() and (work / p).stat().st_mtime > start]
             dsmc_running = {p for p in _running_outputs(work) if p.startswith("results/dsmc/")}
             if len(done) >= 2 and dsmc_running:
                 break
