@@ -4,6 +4,8 @@ CLI: exit code 2, a message naming the option, no traceback, no output file (any
 itself a failure: the checks come first). Config: the schema or the cross-checks reject the value with a
 message naming the key, as `snakemake -n` would show it."""
 
+import copy
+import functools
 import random
 from pathlib import Path
 
@@ -236,10 +238,17 @@ def test_dsmc_bad_mesh_files(inputs, tmp_path, capsys):
 
 # --- config keys ---------------------------------------------------------------------------------
 
-def _full_config():
+@functools.cache
+def _validated_config():
     cfg = yaml.safe_load((ROOT / "config/config.yaml").read_text())
     validate(cfg, SCHEMA)  # fills every default: every key of the schema is present
     return cfg
+
+
+def _full_config():
+    """A fresh copy of config/config.yaml with every default filled (read and validated once: each case
+    mutates its own copy)."""
+    return copy.deepcopy(_validated_config())
 
 
 def _leaves(node, path=()):
