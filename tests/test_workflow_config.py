@@ -173,15 +173,18 @@ BEYOND_THE_PAPER_RULES = {"dsmc_cll", "cll_equivalent", "cll_ranking", "app_dsmc
                           "optimise_freeform", "mesh_freeform", "freeform_table", "decay_lifetimes"}
 
 
-def test_paper_overlay_plans_the_papers_study_only(dry_workdir):
+def test_paper_overlay_plans_the_papers_study_only(tmp_path):
     """config/paper.yaml (the paper's study alone, docs/speed.md) switches every beyond-the-paper DSMC part off
     and keeps the paper's grid: the planned jobs hold no CLL, appendage, free-form or decay job, and one dsmc
     and one lifetime job per case of the grid."""
     import subprocess
     import sys
 
+    from workflow_study import copy_study
+
+    work = copy_study(tmp_path / "study")
     res = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--configfile", "config/paper.yaml"],
-                         cwd=dry_workdir, capture_output=True, text=True, timeout=300)
+                         cwd=work, capture_output=True, text=True, timeout=300)
     assert res.returncode == 0, (res.stdout + res.stderr)[-2000:]
     table = res.stdout.split("Job stats:")[1].split("\n\n")[0]
     counts = {m.group(1): int(m.group(2)) for m in re.finditer(r"^(\w+)\s+(\d+)$", table, re.M)}
