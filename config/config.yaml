@@ -111,7 +111,7 @@ appendages:                      # beyond the paper: solar-array wings, fins and
   particles: 1000000
   seeds: 0                       # per-part error bars from the full run's batches (no extra runs)
   variance_reduction: []         # appendage meshes: mixed gains, kept plain (docs/appendages.md, Variance reduction)
-  # the bare base body's drag: the study's own dsmc case of the base (base_* keys deprecated, ignored)
+  # the bare base body's drag: the study's own dsmc case of the base
   margin_aoa_deg: 2.0
   field: ["two-wing:0:0.95", "two-wing:60:0.00"]
   species: {config: two-wing, cant_deg: 0, surface: 0.95, species: [O, N2, He, H]}

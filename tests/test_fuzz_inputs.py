@@ -267,7 +267,7 @@ def _leaves(node, path=()):
 # no free-form resolution study
 EMPTY_ALLOWED = {("grid", "rings"), ("grid", "ring_surfaces"), ("better_designs", "objectives"),
                  ("stability", "dsmc_bodies"), ("appendages", "fly"), ("dsmc", "variance_reduction"),
-                 ("appendages", "variance_reduction"), ("appendages", "base_variance_reduction"),
+                 ("appendages", "variance_reduction"),
                  ("freeform", "resolution_surfaces")}
 
 

@@ -594,18 +594,6 @@ properties:
         maximum: 64
         default: 0
         description: "0 (default): per-part drag error bars from the full run's own independent batch groups (`run_dsmc(face_groups=...)`, 16 at 32 batches; no extra run). >= 2: the former scheme, that many extra independent runs of `particles / seeds` each (same expectation, ~1.5 CPU s more per case at 1e6); 1 is refused"
-      base_variance_reduction:
-        type: array
-        items: {type: string, enum: [wall, strata]}
-        uniqueItems: true
-        default: [wall, strata]
-        description: "deprecated, ignored by the workflow: the bare base body's drag (the drag cost's reference) now comes from the study's own `dsmc` case of the base, which uses dsmc.variance_reduction; kept so that older configs still validate (vleo.study.appendage_study.run_case(base_variance_reduction=...) in the library)"
-      base_particles_share:
-        type: number
-        exclusiveMinimum: 0
-        maximum: 1
-        default: 0.5
-        description: "deprecated, ignored by the workflow: the bare base body's drag now comes from the study's own `dsmc` case of the base, run to dsmc.target_cd_rel_stderr (docs/appendages.md); kept so that older configs still validate (run_case(base_particles=...) in the library)"
       variance_reduction:
         type: array
         items: {type: string, enum: [wall, strata]}
