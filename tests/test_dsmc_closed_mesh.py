@@ -3,6 +3,7 @@
 bad files fail as clearly as before. (benchmarks/mesh_equality.py runs the same comparison on every mesh
 of a study run.)"""
 
+import json
 import subprocess
 import sys
 
@@ -156,3 +157,29 @@ def test_dsmc_numbers_are_the_same_from_either_reader(stls, name, aoa, a_ref):
     assert a == b
     assert np.array_equal(res[0].batch_drag_N, res[1].batch_drag_N)
     assert np.array_equal(res[0].surface.pressure_Pa, res[1].surface.pressure_Pa)
+
+
+@pytest.mark.parametrize("name", ["reference", "opt-c-t50", "ring2", "app-wings"])
+def test_the_mesh_steps_record_the_dsmc_convex_test_for_exactly_those_bytes(tmp_path, name):
+    """write_body records `hull_convex` (the DSMC's test on the STL as written) and the STL's sha256;
+    read_dsmc_mesh then takes the flag instead of running qhull, and ignores it once the bytes differ."""
+    from vleo.geometry.meshinfo import write_body
+
+    mesh = _bodies()[name]
+    stl = tmp_path / f"{name}.stl"
+    info = write_body(mesh, stl, {"body": name})
+    fresh = read_dsmc_mesh(stl)
+    assert fresh.hull_convex is info["hull_convex"]
+    fresh.hull_convex = None  # the test itself, on the bytes the DSMC reads
+    assert is_convex(fresh) is info["hull_convex"]
+    assert info["hull_convex"] == (name in ("reference", "opt-c-t50"))
+
+    side = stl.with_suffix(".json")
+    facts = json.loads(side.read_text())
+    facts["hull_convex"] = not facts["hull_convex"]  # a wrong flag is trusted only while the hash matches...
+    side.write_text(json.dumps(facts))
+    assert read_dsmc_mesh(stl).hull_convex is (not info["hull_convex"])
+    stl.write_bytes(trimesh.exchange.stl.export_stl(_bodies()["ring2" if name != "ring2" else "reference"]))
+    assert read_dsmc_mesh(stl).hull_convex is None  # ...and dropped when the STL is another one
+    side.write_text("{not json")
+    assert read_dsmc_mesh(stl).hull_convex is None

@@ -297,20 +297,21 @@ def test_cubesat_example_end_to_end(tmp_path):
                     if len(line.split()) == 2 and line.split()[1].isdigit() and not line.startswith("total"))
 
     assert dry("config/examples/cubesat.yaml") == {}
-    # a new user mass reruns the user body's lifetime steps only
+    # a new user mass reruns the tables (they build every case's record: beta, lifetime), no mesh or DSMC
     cfg = yaml.safe_load((work / "config/examples/cubesat.yaml").read_text())
     cfg["custom_bodies"]["cubesat-3u"]["mass_kg"] = 5.0
     (work / "config/heavier.yaml").write_text(yaml.safe_dump(cfg))
     jobs = dry("config/heavier.yaml")
-    assert int(jobs["lifetime"]) == 2 and not {"dsmc", "mesh_user", "mesh_reference", "example_mesh"} & set(jobs)
-    # a changed mesh file reruns exactly what depends on it: the user body's mesh, DSMC and lifetime steps
+    assert {"aggregate_tables", "user_bodies_table"} <= set(jobs), jobs
+    assert not {"dsmc", "mesh_user", "mesh_reference", "example_mesh", "lifetime"} & set(jobs), jobs
+    # a changed mesh file reruns exactly what depends on it: the user body's mesh and DSMC steps, the tables
     # (Snakemake 9 compares contents: a mere touch reruns nothing)
     stl = work / "results/examples/cubesat-3u.stl"
     sat = trimesh.load(stl, process=False, force="mesh")
     sat.vertices[:, 1] *= 1.01
     stl.write_bytes(trimesh.exchange.stl.export_stl(sat))
     jobs = dry("config/examples/cubesat.yaml")
-    assert (jobs["mesh_user"], jobs["dsmc"], jobs["lifetime"]) == ("1", "2", "2"), jobs
+    assert (jobs["mesh_user"], jobs["dsmc"], jobs["aggregate_tables"]) == ("1", "2", "1"), jobs
     assert not {"mesh_reference", "mesh_optimised", "optimise_profile", "example_mesh"} & set(jobs)
 
     # the workflow's own reference mesh as a user body: the same DSMC numbers, budget included, bit for bit

@@ -176,7 +176,7 @@ BEYOND_THE_PAPER_RULES = {"dsmc_cll", "cll_equivalent", "cll_ranking", "app_dsmc
 def test_paper_overlay_plans_the_papers_study_only(tmp_path):
     """config/paper.yaml (the paper's study alone, docs/speed.md) switches every beyond-the-paper DSMC part off
     and keeps the paper's grid: the planned jobs hold no CLL, appendage, free-form or decay job, and one dsmc
-    and one lifetime job per case of the grid."""
+    per case of the grid, whose records the table step builds (no lifetime job per case)."""
     import subprocess
     import sys
 
@@ -189,7 +189,7 @@ def test_paper_overlay_plans_the_papers_study_only(tmp_path):
     table = res.stdout.split("Job stats:")[1].split("\n\n")[0]
     counts = {m.group(1): int(m.group(2)) for m in re.finditer(r"^(\w+)\s+(\d+)$", table, re.M)}
     assert not BEYOND_THE_PAPER_RULES & set(counts), counts
-    assert counts["dsmc"] == counts["lifetime"] > 0, counts
+    assert counts["dsmc"] > 0 and "lifetime" not in counts, counts
     cfg = _config()
     grid = cfg["grid"]
     designs = len(grid["shapes"]) * len(grid["tails"]) * len(grid["surfaces"])

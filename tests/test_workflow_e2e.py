@@ -1,5 +1,6 @@
 """The whole workflow on config/test.yaml in a temporary directory: every case present, no NaN, error bars."""
 import json
+import re
 import subprocess
 from pathlib import Path
 
@@ -10,7 +11,7 @@ import yaml
 from snakemake.utils import validate
 from workflow_study import ROOT, SNAKEMAKE, copy_finished_study
 
-from vleo.study.grid import freeform_cases, study_cases
+from vleo.study.grid import study_cases
 
 
 def _merged_config():
@@ -236,11 +237,27 @@ def test_nothing_left_to_do_and_config_change_reruns_only_dependents(workdir, tm
     jobs = dict(line.split()[:2] for line in out.splitlines()
                 if len(line.split()) == 2 and line.split()[1].isdigit() and not line.startswith("total"))
     cfg = _merged_config()
-    # every lifetime record reruns: the study's cases and the free-form bodies' (same lifetime rule)
-    n_lifetimes = len(study_cases(cfg["grid"], cfg["better_designs"])) + len(freeform_cases(cfg["freeform"]))
-    assert int(jobs.get("lifetime", 0)) == n_lifetimes, out[-3000:]
+    # the records (beta, lifetime) are rebuilt by the steps that build them, the tables; nothing upstream
+    assert {"aggregate_tables", "freeform_table"} <= set(jobs) and "lifetime" not in jobs, out[-3000:]
     assert not {"dsmc", "dsmc_field", "mesh_optimised", "mesh_ring", "mesh_reference", "optimise_freeform",
                 "mesh_freeform"} & set(jobs)
+
+
+def test_one_case_record_builds_alone_and_is_the_all_cases_row(workdir, tmp_path):
+    """The tables build every case record in one process; the `lifetime` rule still builds one case's record
+    as a file of its own, with the same numbers as its all_cases.csv row."""
+    work = copy_finished_study(workdir, tmp_path / "study")
+    target = "results/lifetime/ring2/at0.95_g0.95_aoa0.json"
+    assert not (work / target).exists()  # not part of the study's run
+    res = subprocess.run(SNAKEMAKE + ["-j1", target, "--configfile", "config/test.yaml"], cwd=work,
+                         capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr[-3000:]
+    assert re.search(r"^lifetime\s+1$", res.stdout + res.stderr, re.M), (res.stdout + res.stderr)[-3000:]
+    rec = json.loads((work / target).read_text())
+    row = pd.read_csv(work / "results/tables/all_cases.csv").set_index("case").loc[rec["case"]]
+    for key in ("cd", "cd_stderr", "a_ref_m2", "beta_kg_m2", "beta_stderr_kg_m2", "lifetime_d", "drag_N",
+                "mass_kg", "volume_m3"):
+        assert row[key] == pytest.approx(rec[key], rel=1e-14), key
 
 
 def test_single_case_rebuilds_alone(workdir, tmp_path):

@@ -57,12 +57,10 @@ def test_freeform_table_rows_and_columns(workdir):
     assert at95["best ring"] == longest(cases[cases["body"].astype(str).str.startswith("ring")])
     assert at95["reference"] == "reference"
     assert (table["dlifetime_stderr_pct"] > 0).all() or (table["design"] == "reference").any()
-    # the free-form rows went through the same lifetime rule: beta = m / (Cd A_ref) as in every record
-    rec = json.loads((workdir / "results/lifetime/freeform-t0-s0.95/at0.95_g0.95_aoa0.json").read_text())
-    assert rec["body"] == "freeform" and rec["objective"] == "freeform"
-    assert rec["beta_kg_m2"] == pytest.approx(rec["mass_kg"] / (rec["cd"] * rec["a_ref_m2"]), rel=1e-12)
-    assert ff.loc["freeform-t0-s0.95", "cd"] == pytest.approx(rec["cd"], rel=1e-12)
-
+    # the free-form rows are built from the bodies' own DSMC results, as every case record
+    dsmc = json.loads((workdir / "results/dsmc/freeform-t0-s0.95/at0.95_g0.95_aoa0.json").read_text())
+    assert ff.loc["freeform-t0-s0.95", "cd"] == pytest.approx(dsmc["cd"], rel=1e-12)
+    assert ff.loc["freeform-t0-s0.95", "a_ref_m2"] == pytest.approx(dsmc["a_ref_m2"], rel=1e-12)
 
 def test_dsmc_agrees_with_the_panel_model_of_the_optimum(workdir):
     table = pd.read_csv(workdir / "results/tables/freeform_designs.csv")

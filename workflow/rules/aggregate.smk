@@ -27,9 +27,12 @@ TABLE_REPORT = {
 
 
 rule aggregate_tables:
-    """Canonical results table and the paper's Tables 6-9, angle of attack and the full grid."""
+    """Canonical results table and the paper's Tables 6-9, angle of attack and the full grid. Builds the case
+    records (ballistic coefficient Eq. 3, lifetime Eq. 4) of every case itself, as the `lifetime` rule does
+    for one case: one process, not one job per case (docs/speed.md)."""
     input:
-        records=_records,
+        dsmc=case_dsmc_jsons(CASES),
+        meshes=case_mesh_jsons(CASES),
     output:
         **{f"{key}_{ext}": f"{RESULTS}/tables/{name}.{ext}" for key, name in TABLES.items() for ext in ("csv", "md")},
         **{f"{key}_html": report(f"{RESULTS}/tables/{name}.html", **TABLE_REPORT[key]) for key, name in TABLES.items()},
@@ -42,6 +45,8 @@ rule aggregate_tables:
     threads: 1
     params:
         aoa_surface=config["grid"]["aoa_surface"],
+        cases=case_record_specs(CASES),
+        altitude_km=config["lifetime"]["altitude_km"],
     script:
         "../scripts/aggregate_tables.py"
 

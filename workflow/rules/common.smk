@@ -1,4 +1,6 @@
 # Shared helpers: the case grid (from vleo.study.grid), the objective wildcard and wildcard constraints.
+from types import SimpleNamespace
+
 from vleo.study.grid import USER_BODY_RE, PAPER_OBJECTIVE, fmt_aoa, fmt_surface, objective_suffix, study_cases
 from vleo.study.grid import FREEFORM_BODY_RE
 
@@ -118,8 +120,21 @@ def _label(wildcards):
     return str(entry.get("label") or wildcards.body[len("user-") :]) if entry else ""
 
 
-def _records(wildcards):
-    return [f"{RESULTS}/lifetime/{c.body}/{c.stem}.json" for c in CASES]
+def case_record_specs(cases):
+    """[body id, case stem, mass_kg, label] of each case: what the lifetime step takes from its wildcards and
+    params, for the steps that build many case records in one process (vleo.study.records.case_records)."""
+    return [
+        [c.body, c.stem, _mass_kg(SimpleNamespace(body=c.body)), _label(SimpleNamespace(body=c.body))] for c in cases
+    ]
+
+
+def case_dsmc_jsons(cases):
+    return [f"{RESULTS}/dsmc/{c.body}/{c.stem}.json" for c in cases]
+
+
+def case_mesh_jsons(cases):
+    """Each case body's mesh facts, once per body, in first-use order."""
+    return [f"{RESULTS}/meshes/{b}.json" for b in dict.fromkeys(c.body for c in cases)]
 
 
 def _grid_profiles(wildcards):

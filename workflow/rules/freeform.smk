@@ -85,9 +85,9 @@ rule freeform_table:
     """Per surface, each free-form optimum beside the best paper-, body- and piclas-objective designs, the
     best ring and the reference: DSMC Δt_L with error bars, C_d, A_ref, panel-model vs DSMC drag."""
     input:
-        records=freeform_records,
         dsmc=freeform_dsmc,
         meshes=freeform_meshes,
+        mesh_facts=lambda w: case_mesh_jsons(freeform_table_cases()),
         designs=freeform_designs,
         atmosphere=f"{RESULTS}/atmosphere.json",
     output:
@@ -105,6 +105,8 @@ rule freeform_table:
         f"{RESULTS}/benchmarks/freeform/table.tsv"
     threads: 1
     params:
+        cases=lambda w: case_record_specs(freeform_table_cases()),
+        altitude_km=config["lifetime"]["altitude_km"],
         surfaces=FREEFORM_SURFACES,
         bodies=FREEFORM_BODIES,
         wall_temperature_K=config["body"]["wall_temperature_K"],

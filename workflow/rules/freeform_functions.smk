@@ -52,7 +52,6 @@ def _case_files(kind):
         for c in freeform_table_cases():
             out.append(
                 {
-                    "records": f"{RESULTS}/lifetime/{c.body}/{c.stem}.json",
                     "dsmc": f"{RESULTS}/dsmc/{c.body}/{c.stem}.json",
                     "meshes": f"{RESULTS}/meshes/{c.body}.stl",
                 }[kind]
@@ -62,7 +61,6 @@ def _case_files(kind):
     return files
 
 
-freeform_records = _case_files("records")
 freeform_dsmc = _case_files("dsmc")
 freeform_meshes = _case_files("meshes")
 

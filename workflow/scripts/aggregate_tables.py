@@ -1,12 +1,14 @@
-"""Adapter: all per-case lifetime records -> all_cases.csv and the paper's tables (CSV + Markdown)."""
+"""Adapter: every case's DSMC result + mesh facts -> its record (beta, lifetime), all_cases.csv and the paper's
+tables (CSV + Markdown)."""
 
-from vleo.io import read_json
 from vleo.study import aggregate as agg
 from vleo.study.adapter import setup
+from vleo.study.records import case_records
 from vleo.study.tables import write_table
 
 log = setup(snakemake)
-df = agg.all_cases_table([read_json(p) for p in snakemake.input.records])
+inp, p = snakemake.input, snakemake.params
+df = agg.all_cases_table(case_records(p.cases, inp.dsmc, inp.meshes, p.altitude_km))
 out = snakemake.output
 write_table(df, out.all_cases, title="All cases (one row per simulated case)", html_path=out.all_cases_html,
             note="Standard errors from independent DSMC batches; Δt_L against the reference at α_T = g = 0.95, χ = 0.")

@@ -1,4 +1,5 @@
-"""Adapter: lifetime records of the free-form bodies and of the compared cases -> freeform_designs table."""
+"""Adapter: the case records (DSMC result + mesh facts -> beta, lifetime) of the free-form bodies and of the
+compared cases -> freeform_designs table."""
 
 from vleo.io import read_json
 from vleo.physics.atmosphere import Atmosphere
@@ -6,13 +7,14 @@ from vleo.study.adapter import setup
 from vleo.study.aero_compare import aero_vs_dsmc_table
 from vleo.study.aggregate import all_cases_table
 from vleo.study.freeform_table import freeform_designs_table, payload_text, select_cases, summary_lines
+from vleo.study.records import case_records
 from vleo.study.tables import write_table
 
 log = setup(snakemake)
 inp, p, out = snakemake.input, snakemake.params, snakemake.output
-df = all_cases_table([read_json(f) for f in inp.records])  # Δt_L exactly as in all_cases.csv
-paths = {r: (d, m) for r, d, m in zip(inp.records, inp.dsmc, inp.meshes)}
-by_case = {read_json(r)["case"]: dm for r, dm in paths.items()}
+records = case_records(p.cases, inp.dsmc, inp.mesh_facts, p.altitude_km)
+df = all_cases_table(records)  # Δt_L exactly as in all_cases.csv
+by_case = {r["case"]: dm for r, dm in zip(records, zip(inp.dsmc, inp.meshes))}
 picked = select_cases(df, p.surfaces)
 cases = []
 for _, _, r in picked:

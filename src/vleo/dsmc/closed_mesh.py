@@ -32,7 +32,11 @@ _STL_RECORD = np.dtype([("normal", "<f4", (3,)), ("vertices", "<f4", (3, 3)), ("
 def read_binary_stl(path) -> np.ndarray | None:
     """Corner coordinates (3n, 3) float64 of a binary STL file's n triangles; None if the file is not one
     (its header's triangle count does not match its length, or it has no triangles)."""
-    data = Path(path).read_bytes()
+    return binary_stl_corners(Path(path).read_bytes())
+
+
+def binary_stl_corners(data: bytes) -> np.ndarray | None:
+    """read_binary_stl of a file's bytes."""
     if len(data) < 84:
         return None
     n = int.from_bytes(data[80:84], "little")
@@ -71,6 +75,8 @@ def _cross(triangles: np.ndarray) -> np.ndarray:
 class ClosedMesh:
     """A triangle mesh as the DSMC reads it (duck-types the trimesh.Trimesh attributes the DSMC uses).
     Arrays are read-only; derived ones are computed once."""
+
+    hull_convex: bool | None = None  # the convex test's answer recorded beside the STL (read_dsmc_mesh), if known
 
     def __init__(self, vertices, faces):
         self.vertices = np.asarray(vertices, np.float64)
@@ -193,10 +199,30 @@ def read_dsmc_mesh(path):
     from vleo.dsmc.mesh import check_closed, check_finite_size, load_mesh
 
     path = Path(path)
-    soup = read_binary_stl(path) if path.suffix.lower() == ".stl" and path.is_file() else None
+    data = path.read_bytes() if path.suffix.lower() == ".stl" and path.is_file() else b""
+    soup = binary_stl_corners(data)
     if soup is None:
         return load_mesh(path)  # other formats, ASCII or malformed STL: trimesh's reader and its messages
     name = repr(str(path))
     raw = ClosedMesh(soup, np.arange(len(soup), dtype=np.int64).reshape((-1, 3)))
     check_finite_size(raw, name)  # before merging, as load_mesh: NaNs and unit errors named as such
-    return check_closed(ClosedMesh.from_corners(soup), name)
+    mesh = check_closed(ClosedMesh.from_corners(soup), name)
+    mesh.hull_convex = _recorded_convexity(path, data)
+    return mesh
+
+
+def _recorded_convexity(path: Path, data: bytes) -> bool | None:
+    """`hull_convex` of the mesh step's JSON beside the STL (vleo.geometry.meshinfo.stl_facts), when that
+    JSON names this file's sha256; else None (the DSMC then runs the test itself: scipy's qhull, ~0.2 s)."""
+    import hashlib
+    import json
+
+    side = path.with_suffix(".json")
+    try:
+        facts = json.loads(side.read_text()) if side.is_file() else {}
+    except (OSError, ValueError):
+        return None
+    convex = facts.get("hull_convex") if isinstance(facts, dict) else None
+    if not isinstance(convex, bool) or facts.get("stl_sha256") != hashlib.sha256(data).hexdigest():
+        return None
+    return convex

@@ -142,42 +142,8 @@ def as_dsmc_mesh(mesh):
     return as_trimesh(mesh)
 
 
-CONVEX_TOL = 1e-6  # largest relative volume the convex hull may add to a body that counts as convex
-
-
-def is_convex(tm: trimesh.Trimesh) -> bool:
-    """Closed mesh bounds a convex body: one genus-0 shell whose convex hull adds at most CONVEX_TOL of its
-    volume.
-
-    A volume test, not a per-edge one: STL's float32 vertices dent a fine revolved body's flat facets by
-    ~1e-8 of its size, while a fine ring's bore is concave by only ~1e-6 of its size per edge, so no edge
-    tolerance separates the two (trimesh's is_convex calls a 768-section ring(2) convex, and the DSMC's
-    convex shortcut would then drop that ring's multiple reflections). The hull of a ring adds ~100 % of
-    its volume; the study's designs measure <= 1.3e-8."""
-    if tm.euler_number != 2 or not tm.is_watertight:
-        return False
-    volume = float(tm.volume)
-    if volume <= 0.0:
-        return False
-    return bool(convex_hull_volume(tm) - volume <= CONVEX_TOL * volume)
-
-
-def convex_hull_volume(mesh) -> float:
-    """Volume of the mesh's convex hull: trimesh's for a Trimesh; for a ClosedMesh the same qhull call
-    (scipy's ConvexHull with trimesh's options) and the hull's triangles coned to an interior point, in the
-    input's coordinates (qhull's own volume is of the QbB-scaled points). benchmarks/mesh_equality.py
-    compares the two on every study mesh."""
-    from vleo.dsmc.closed_mesh import ClosedMesh
-
-    if not isinstance(mesh, ClosedMesh):
-        return float(mesh.convex_hull.volume)
-    from scipy.spatial import ConvexHull
-
-    pts = np.asarray(mesh.vertices, np.float64)
-    hull = ConvexHull(pts, qhull_options="QbB Pp Qt")
-    centre = pts[hull.vertices].mean(axis=0)  # inside the hull: every facet's cone has the same sign
-    a, b, c = (pts[hull.simplices[:, i]] - centre for i in range(3))
-    return float(np.abs(np.einsum("ij,ij->i", a, np.cross(b, c))).sum() / 6.0)
+# the DSMC's convex test lives with the mesh facts (the mesh steps record it in each body's JSON)
+from vleo.geometry.convexity import CONVEX_TOL, convex_hull_volume, is_convex  # noqa: E402,F401
 
 
 def projected_area(mesh: trimesh.Trimesh, direction) -> float:

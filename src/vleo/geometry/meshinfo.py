@@ -3,6 +3,8 @@
 
 from __future__ import annotations
 
+import hashlib
+import io
 from pathlib import Path
 
 import manifold3d as m3d
@@ -10,6 +12,7 @@ import numpy as np
 import trimesh
 
 from vleo.errors import VleoInputError
+from vleo.geometry.convexity import is_convex
 from vleo.io import atomic_path, write_json
 
 
@@ -65,7 +68,19 @@ def write_body(mesh: trimesh.Trimesh, stl_path, info: dict | None = None) -> dic
     info = dict(info) if info is not None else mesh_info(mesh)
     stl_path = Path(stl_path)
     info["stl"] = stl_path.name
+    data = trimesh.exchange.stl.export_stl(mesh)
+    info.update(stl_facts(data))
     with atomic_path(stl_path) as tmp:
-        tmp.write_bytes(trimesh.exchange.stl.export_stl(mesh))
+        tmp.write_bytes(data)
     write_json(sidecar_path(stl_path), info)
     return info
+
+
+def stl_facts(data: bytes) -> dict:
+    """What the DSMC would otherwise work out from the STL itself: the file's sha256 and `hull_convex`, the
+    DSMC's convex test (vleo.geometry.convexity) on the mesh as the file stores it (float32 vertices,
+    merged as the DSMC's reader merges them). `vleo.dsmc.read_dsmc_mesh` uses the flag only while the
+    file's bytes still have that hash."""
+    mesh = trimesh.Trimesh(**trimesh.exchange.stl.load_stl(io.BytesIO(data)), process=False)
+    mesh.process(validate=False)  # the DSMC's trimesh route (vleo.dsmc.mesh.load_mesh), equal to its own reader
+    return {"stl_sha256": hashlib.sha256(data).hexdigest(), "hull_convex": is_convex(mesh)}

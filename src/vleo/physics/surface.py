@@ -6,7 +6,6 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
-from scipy.special import erf
 
 from vleo import paper
 from vleo.errors import VleoInputError
@@ -87,6 +86,8 @@ def make_surface(wall_model: str = "maxwell", alpha_t=None, g=None, alpha_n=None
 
 def _flux_terms(gamma, s):
     """P = gamma(1+erf(gamma s)) + exp(-gamma^2 s^2)/(s sqrt(pi)) and Q = 1 + erf(gamma s)."""
+    from vleo.physics.erf import erf  # scipy's bits; imported here so that `Surface` costs no scipy or numba
+
     gs = gamma * s
     q = 1.0 + erf(gs)
     p = gamma * q + np.exp(-gs * gs) / (s * np.sqrt(np.pi))

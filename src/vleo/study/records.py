@@ -47,6 +47,26 @@ def case_record(case_id: str, body_id: str, dsmc: dict, mesh_meta: dict, mass_kg
     }
 
 
+def case_records(specs, dsmc_jsons, mesh_jsons, altitude_km: float) -> list[dict]:
+    """The records of many cases in one process: what `write_case_record` writes for each, in the order of
+    `specs` ([body_id, case stem, mass_kg, label] per case, with its DSMC JSON in `dsmc_jsons`); `mesh_jsons`
+    holds each body's mesh facts once (file stem = body id). The workflow's tables build their rows this way,
+    not from one lifetime job per case (~0.6 s of process and scheduling for 0.01 s of work, docs/speed.md)."""
+    from vleo.io import read_json
+
+    specs, dsmc_jsons = list(specs), list(dsmc_jsons)
+    if len(specs) != len(dsmc_jsons):
+        raise ValueError(f"{len(specs)} case specs but {len(dsmc_jsons)} DSMC results")
+    facts = {Path(m).stem: read_json(m) for m in mesh_jsons}
+    out = []
+    for (body_id, stem, mass_kg, label), dsmc_json in zip(specs, dsmc_jsons):
+        if body_id not in facts:
+            raise ValueError(f"no mesh facts for body {body_id!r} among {sorted(facts)}")
+        out.append(case_record(f"{body_id}_{stem}", body_id, read_json(dsmc_json), facts[body_id], float(mass_kg),
+                               altitude_km, str(label)))
+    return out
+
+
 def write_case_record(dsmc_json, mesh_json, out_json, body_id: str, mass_kg: float, altitude_km: float,
                       log_path=None, label: str = "") -> dict:
     """The workflow's lifetime step: DSMC result + mesh facts -> beta, lifetime (one all_cases row)."""
