@@ -6,6 +6,8 @@ import os
 
 from snakemake.utils import min_version, validate
 
+from vleo.study import warm_process
+
 # Jobs inherit this: the optimiser's small dense linear algebra only loses from BLAS threading, and the
 # DSMC's numba threads are set per rule from `threads:`.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
@@ -46,6 +48,21 @@ include: "workflow/rules/freeform.smk"
 
 
 report: "workflow/report/workflow.rst"
+
+
+# Local runs fork every job from one warm process that has imported numpy, scipy, trimesh, matplotlib,
+# pandas, numba and vleo already (vleo.study.warm_process, docs/speed.md); VLEO_WARM_PROCESS=0 turns it off.
+# Never for a cluster executor: its jobs run inside their own allocations.
+onstart:
+    warm_process.start(workflow, ".snakemake/vleo-warm.sock")
+
+
+onsuccess:
+    warm_process.stop()
+
+
+onerror:
+    warm_process.stop()
 
 
 # light steps run on the submitting host under a cluster executor (see profiles/slurm)

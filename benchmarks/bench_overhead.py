@@ -100,9 +100,10 @@ def main(argv=None):
         import tempfile
 
         from vleo.geometry.bodies import reference_cylinder
+        from vleo.geometry.meshinfo import write_body
 
         stl = str(Path(tempfile.mkdtemp()) / "reference.stl")
-        reference_cylinder().export(stl)
+        write_body(reference_cylinder(), stl)  # as the mesh steps write it: STL + JSON facts beside it
         for loader in a.loaders.split(","):
             d = res[f"dsmc_{loader}"] = _child(DSMC.format(loader=loader, stl=stl), a.repeat)
             print(f"DSMC job ({loader}), CPU s: " + ", ".join(f"{k} {v:.3f}" for k, v in d.items()

@@ -1,5 +1,6 @@
 """The whole workflow on config/test.yaml in a temporary directory: every case present, no NaN, error bars."""
 import json
+import os
 import re
 import subprocess
 from pathlib import Path
@@ -258,6 +259,40 @@ def test_one_case_record_builds_alone_and_is_the_all_cases_row(workdir, tmp_path
     for key in ("cd", "cd_stderr", "a_ref_m2", "beta_kg_m2", "beta_stderr_kg_m2", "lifetime_d", "drag_N",
                 "mass_kg", "volume_m3"):
         assert row[key] == pytest.approx(rec[key], rel=1e-14), key
+
+
+def test_jobs_forked_from_the_warm_process_write_what_their_own_processes_write(workdir, tmp_path):
+    """The shared study ran its jobs forked from the workflow's warm process (vleo.study.warm_process; each
+    forked job's log says so). The same jobs, each in its own interpreter (VLEO_WARM_PROCESS=0), write the same
+    files: the same bytes, and for the DSMC JSON the same values except the timings."""
+    logs = [p.read_text() for p in (workdir / "results/logs").rglob("*.log")]
+    forked = sum("running in a fork of the workflow's warm process" in t for t in logs)
+    assert forked >= len(logs) // 2, f"{forked} of {len(logs)} jobs ran in the warm process"
+    work = copy_finished_study(workdir, tmp_path / "study")
+    targets = ["results/dsmc/ring2/at0.95_g0.95_aoa0.json", "results/dsmc/ring2/at0.95_g0.95_aoa0_fdx.csv",
+               "results/meshes/opt-c-t25-s0.95.stl", "results/meshes/opt-c-t25-s0.95.png",
+               "results/profiles/c-t25-s0.95.csv", "results/fields/reference/at0.95_g0.95_aoa0.vtk",
+               "results/fields/reference/at0.95_g0.95_aoa0_density.png", "results/figures/profiles_s0.95.png"]
+    before = {t: (work / t).read_bytes() for t in targets}
+    env = dict(os.environ, VLEO_WARM_PROCESS="0")
+    res = subprocess.run(SNAKEMAKE + ["-j2", "-f", *targets, "--configfile", "config/test.yaml"], cwd=work,
+                         env=env, capture_output=True, text=True, timeout=900)
+    assert res.returncode == 0, res.stderr[-3000:]
+    assert re.search(r"^dsmc\s+1$", res.stdout + res.stderr, re.M), (res.stdout + res.stderr)[-3000:]
+    for t in targets:
+        new = (work / t).read_bytes()
+        if t.endswith(".json"):
+            timing = ("wall_s", "trace_s", "pilot_wall_s", "pilot_s")
+            old_d, new_d = json.loads(before[t]), json.loads(new)
+            for d in (old_d, new_d):
+                for key in timing:
+                    d.pop(key, None)
+                for sub in ("particle_budget", "variance_reduction"):
+                    for key in timing:
+                        d.get(sub, {}).pop(key, None)
+            assert old_d == new_d, t
+        else:
+            assert new == before[t], t
 
 
 def test_single_case_rebuilds_alone(workdir, tmp_path):

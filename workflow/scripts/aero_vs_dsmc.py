@@ -1,5 +1,8 @@
 """Adapter: every DSMC result + its mesh -> panel model (piclas, appendix_b) vs DSMC drag (CSV + Markdown)."""
 
+import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+
+# isort: split
 from vleo.io import read_json
 from vleo.physics.atmosphere import Atmosphere
 from vleo.study.adapter import setup

@@ -1,6 +1,9 @@
 """Adapter: one appendage case -> DSMC (all reflections, first hits only, per part), panel model; the bare
 base body's drag from the study's dsmc case (input base_dsmc)."""
 
+import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+
+# isort: split
 from pathlib import Path
 
 from vleo.dsmc import read_dsmc_mesh

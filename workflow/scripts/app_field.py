@@ -1,5 +1,8 @@
 """Adapter: one appendage configuration and case -> number density and velocity maps (PNG) and VTK."""
 
+import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+
+# isort: split
 from vleo.dsmc import FieldSpec, read_dsmc_mesh, run_dsmc
 from vleo.dsmc.field import mid_plane_outline
 from vleo.io import read_json

@@ -1,5 +1,8 @@
 """Adapter: appendages table -> drag vs cant per surface, drag per part, shape renders."""
 
+import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+
+# isort: split
 import matplotlib.pyplot as plt
 import pandas as pd
 import trimesh

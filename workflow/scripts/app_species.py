@@ -1,5 +1,8 @@
 """Adapter: panel model vs DSMC per species on one appendage configuration -> CSV + Markdown."""
 
+import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+
+# isort: split
 from vleo.dsmc import read_dsmc_mesh
 from vleo.io import read_json
 from vleo.physics.atmosphere import Atmosphere

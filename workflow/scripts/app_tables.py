@@ -1,5 +1,8 @@
 """Adapter: appendage case records -> appendages table, least-drag cant per surface, static margin vs drag cost."""
 
+import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+
+# isort: split
 from vleo.dsmc import load_mesh
 from vleo.io import read_json
 from vleo.physics.atmosphere import Atmosphere

@@ -1,5 +1,8 @@
 """Adapter: all_cases.csv -> designs of other objectives beside the paper-objective ones (CSV + Markdown)."""
 
+import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+
+# isort: split
 import pandas as pd
 
 from vleo.study.adapter import setup

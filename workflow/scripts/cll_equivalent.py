@@ -1,5 +1,8 @@
 """Adapter: the reference's Maxwell DSMC drag at one surface -> the drag-equivalent CLL wall (JSON)."""
 
+import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+
+# isort: split
 from vleo.dsmc import load_mesh
 from vleo.io import read_json, write_json
 from vleo.physics.atmosphere import Atmosphere

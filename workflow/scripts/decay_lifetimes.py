@@ -1,5 +1,8 @@
 """Adapter: DSMC results + meshes + the study free stream -> decay lifetimes, ranking and altitude figure."""
 
+import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+
+# isort: split
 import time
 
 from vleo.io import atomic_path, read_json

@@ -1,5 +1,8 @@
 """Adapter: one body with the CLL wall of results/cll/equivalent_s{design}.json -> DSMC result JSON."""
 
+import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+
+# isort: split
 from vleo.dsmc import read_dsmc_mesh, run_dsmc
 from vleo.dsmc.precision import run_dsmc_to_precision
 from vleo.io import read_json, write_json

@@ -1,5 +1,8 @@
 """Adapter: optimised profiles of one surface -> figure."""
 
+import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+
+# isort: split
 import numpy as np
 
 from vleo.io import read_json

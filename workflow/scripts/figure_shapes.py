@@ -1,5 +1,8 @@
 """Adapter: for every surface and tail, the three 3D shapes -> side-by-side figure (all figures in one process)."""
 
+import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+
+# isort: split
 import trimesh
 
 from vleo.plots.bodies import render_shapes

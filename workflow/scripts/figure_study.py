@@ -1,5 +1,8 @@
 """Adapter: aggregated tables -> angle-of-attack and lifetime-change figures."""
 
+import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+
+# isort: split
 import pandas as pd
 
 from vleo.plots.study import plot_aoa, plot_lifetime_change

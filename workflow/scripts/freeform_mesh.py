@@ -1,5 +1,8 @@
 """Adapter: free-form optimum JSON -> closed convex STL in the study frame + JSON facts + PNG rendering."""
 
+import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+
+# isort: split
 from vleo.geometry.build import write_with_png
 from vleo.io import read_json
 from vleo.study.adapter import setup

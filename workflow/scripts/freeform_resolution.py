@@ -1,5 +1,8 @@
 """Adapter: the optimum at every resolution level -> resolution / multi-start table."""
 
+import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+
+# isort: split
 from vleo.design.freeform_study import revolved_verdict
 from vleo.io import read_json
 from vleo.study.adapter import setup

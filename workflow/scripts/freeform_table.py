@@ -1,6 +1,9 @@
 """Adapter: the case records (DSMC result + mesh facts -> beta, lifetime) of the free-form bodies and of the
 compared cases -> freeform_designs table."""
 
+import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+
+# isort: split
 from vleo.io import read_json
 from vleo.physics.atmosphere import Atmosphere
 from vleo.study.adapter import setup

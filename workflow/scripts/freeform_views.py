@@ -1,5 +1,8 @@
 """Adapter: the free-form optima's meshes -> one figure, front / side / top view of each."""
 
+import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+
+# isort: split
 from vleo.dsmc import load_mesh
 from vleo.geometry.meshinfo import sidecar_path
 from vleo.io import read_json

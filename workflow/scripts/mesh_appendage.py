@@ -1,5 +1,8 @@
 """Adapter: one appendage configuration at one cant on its base body -> STL + JSON (part labels) + PNG."""
 
+import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+
+# isort: split
 from vleo.dsmc import load_mesh
 from vleo.geometry.build import write_with_png
 from vleo.io import read_json

@@ -2,6 +2,9 @@
 STL + JSON facts + PNG rendering. One process for both steps (the start-up and imports cost more than the
 work); the mesh is built from the profile CSV as written, as a separate mesh step would read it."""
 
+import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+
+# isort: split
 from vleo.design.optimise import optimise_profile
 from vleo.geometry.bodies import MeshResolution
 from vleo.geometry.build import profile_file_body, write_with_png

@@ -1,5 +1,8 @@
 """Adapter: the reference cylinder -> watertight STL + JSON facts + PNG rendering."""
 
+import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+
+# isort: split
 from vleo.geometry.bodies import MeshResolution
 from vleo.geometry.build import reference_body, write_with_png
 from vleo.study.adapter import setup

@@ -1,5 +1,8 @@
 """Adapter: a user's mesh (config custom_bodies) -> checked, normalised watertight STL + JSON facts + PNG."""
 
+import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+
+# isort: split
 from vleo.geometry.build import write_with_png
 from vleo.geometry.user_mesh import spec_from_params, user_body
 from vleo.study.adapter import setup

@@ -1,6 +1,9 @@
 """Adapter: meshes + atmosphere + DSMC moment checks -> results/tables/stability.{csv,md}, the DSMC check
 and roll-orientation tables, the C_m(chi) curves and figure."""
 
+import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+
+# isort: split
 import time
 
 from vleo.io import atomic_path, read_json

@@ -1,5 +1,8 @@
 """Adapter: CSV tables -> their HTML pages (params.titles: output name -> (title, note))."""
 
+import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+
+# isort: split
 from pathlib import Path
 
 import pandas as pd

@@ -1,5 +1,8 @@
 """Adapter: all_cases.csv + the user bodies' mesh facts -> user_bodies.csv|md and user_bodies.png."""
 
+import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+
+# isort: split
 from pathlib import Path
 
 import pandas as pd

@@ -169,3 +169,20 @@ def wall_table(atm: Atmosphere, surface: Surface, n_grid: int = N_GRID, n_chebys
         e_in = i_n[3] + (b2 + 1.0) * i_n[1]  # flux-weighted |v_in|^2 / c^2: normal I_3 + tangential (b^2 + 1) I_1
         heat += 0.5 * n_k * m_k * c_k**3 * g * alpha * (e_in - 2.0 * r * r * i_n[1])  # Eq. (5)
     return WallTable(grid, pressure, shear, heat, alpha, g, float(surface.wall_temperature_K), worst)
+
+
+_TABLES: dict = {}
+
+
+def shared_wall_table(atm: Atmosphere, surface: Surface) -> WallTable:
+    """`wall_table(atm, surface)` with the default quadrature, built once per (free stream, surface) in the
+    process and shared (its arrays read-only): ~0.3-0.5 s CPU each, and the study's panel-model step builds 78
+    databases over 5 surfaces, a free-form optimisation the same table five times. Same bits as a fresh one."""
+    key = (repr(atm.as_table()), type(surface).__name__, surface)
+    if key not in _TABLES:
+        table = wall_table(atm, surface)
+        for a in (table.gamma, table.pressure_Pa, table.shear_Pa, table.heat_W_m2):
+            a.flags.writeable = False
+        _TABLES[key] = table
+    return _TABLES[key]
+

@@ -137,7 +137,8 @@ def run(args) -> int:
     from vleo.io import atomic_path, write_json
 
     t0 = time.perf_counter()
-    from vleo.aero import MODELS, AeroMesh, database, wall_table
+    from vleo.aero import MODELS, AeroMesh, database
+    from vleo.aero.kernel import shared_wall_table
 
     # --- every input check before any work or output
     out = Path(args.out)
@@ -179,7 +180,7 @@ def run(args) -> int:
         print(f"vleo aero: warning: {w}", file=sys.stderr)
 
     # --- compute, then write
-    table = wall_table(atm, surface) if args.model == "piclas" else None
+    table = shared_wall_table(atm, surface) if args.model == "piclas" else None  # once per surface in a process
     df = database(am, atm, surface, aoa, beta, args.model, cg, args.a_ref, args.l_ref, args.shading,
                   args.shading_samples, table)
     ref = am.volume_centroid_m if cg is None else cg

@@ -33,18 +33,12 @@ def _lagrange_weights(gamma, n: int):
     return i, w, tuple(d / h for d in dw)
 
 
-_TABLES: dict = {}
-
-
 def _wall_table(atm: Atmosphere, surface: Surface):
     """vleo.aero.wall_table, kept per (atmosphere, surface) in the process: a free-form optimisation builds
     the same table five times (its coefficients and four revolved starting designs), ~0.5 s CPU each."""
-    from vleo.aero import wall_table
+    from vleo.aero.kernel import shared_wall_table
 
-    key = (repr(atm.as_table()), type(surface).__name__, surface)
-    if key not in _TABLES:
-        _TABLES[key] = wall_table(atm, surface)
-    return _TABLES[key]
+    return shared_wall_table(atm, surface)
 
 
 class PiclasSection:

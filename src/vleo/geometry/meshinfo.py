@@ -4,7 +4,6 @@
 from __future__ import annotations
 
 import hashlib
-import io
 from pathlib import Path
 
 import manifold3d as m3d
@@ -81,6 +80,7 @@ def stl_facts(data: bytes) -> dict:
     DSMC's convex test (vleo.geometry.convexity) on the mesh as the file stores it (float32 vertices,
     merged as the DSMC's reader merges them). `vleo.dsmc.read_dsmc_mesh` uses the flag only while the
     file's bytes still have that hash."""
-    mesh = trimesh.Trimesh(**trimesh.exchange.stl.load_stl(io.BytesIO(data)), process=False)
-    mesh.process(validate=False)  # the DSMC's trimesh route (vleo.dsmc.mesh.load_mesh), equal to its own reader
+    from vleo.geometry.closed_mesh import ClosedMesh, binary_stl_corners
+
+    mesh = ClosedMesh.from_corners(binary_stl_corners(data))  # the mesh the DSMC reads, the test it runs on it
     return {"stl_sha256": hashlib.sha256(data).hexdigest(), "hull_convex": is_convex(mesh)}

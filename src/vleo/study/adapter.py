@@ -7,6 +7,7 @@ NUMBA_NUM_THREADS). Matplotlib's backend is not set here: the workflow exports M
 from __future__ import annotations
 
 import logging
+import os
 
 
 def setup(snakemake, numba: bool = False) -> logging.Logger:
@@ -14,6 +15,8 @@ def setup(snakemake, numba: bool = False) -> logging.Logger:
     logging.basicConfig(filename=snakemake.log[0], level=logging.INFO,
                         format="%(asctime)s %(levelname)s %(message)s", force=True)
     log = logging.getLogger(snakemake.rule)
+    if os.environ.get("VLEO_WARM_CHILD"):  # vleo.study.warm_process.CHILD_ENV (not imported: it is not needed here)
+        log.info("running in a fork of the workflow's warm process (vleo.study.warm_process)")
     if numba:
         log.info("numba threads: %d", rule_threads(snakemake))
     return log
