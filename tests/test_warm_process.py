@@ -131,3 +131,21 @@ def _alive(pid: int) -> bool:
         return Path(f"/proc/{pid}/stat").read_text().split(")")[-1].split()[0] != "Z"
     except OSError:
         return False
+
+
+def test_the_dsmc_kernels_load_without_starting_numba_threads():
+    """The warm process loads the DSMC's kernels from numba's disk cache before it forks; a kernel whose loading
+    started numba's threading layer (OpenMP) would make every fork unsafe, so those are left to the jobs."""
+    code = textwrap.dedent("""
+        import sys
+        import numba.np.ufunc.parallel as par
+        import vleo.dsmc
+        from vleo.dsmc import run_dsmc  # noqa: F401
+        from vleo.dsmc._cache import load_cached_kernels
+        load_cached_kernels(*[m for n, m in list(sys.modules.items()) if n.startswith("vleo.") and m is not None])
+        print(par._is_initialized)
+        """)
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(ROOT / "src"), os.environ.get("PYTHONPATH", "")]))
+    res = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr[-2000:]
+    assert res.stdout.split()[-1] == "False"

@@ -92,3 +92,32 @@ def apply_cache_policy(*modules) -> None:
         for obj in vars(module).values():
             if isinstance(obj, Dispatcher):
                 obj._cache = NullCache()  # numba's own no-cache object (what cache=False uses)
+
+
+def load_cached_kernels(*modules) -> int:
+    """Load every kernel of `modules` that numba's disk cache holds for this machine, without running it
+    (`Dispatcher.compile` of each cached signature: numba's own cache lookup). For the workflow's warm
+    process (vleo.study.warm_process): its forked DSMC jobs then start with the machine code in memory
+    (~0.2 s CPU per job otherwise). Nothing runs, so no thread pool starts before the fork. Returns the
+    number of overloads loaded; a kernel that cannot be loaded is left to the job. Kernels compiled with
+    `parallel=True` are left out: loading one starts numba's threading layer (OpenMP here), and a fork of a
+    process that has started OpenMP's threads is not safe ("Terminating: fork() called from a process
+    already using GNU OpenMP")."""
+    from numba.core.dispatcher import Dispatcher
+
+    loaded = 0
+    for module in modules:
+        for obj in vars(module).values():
+            if not isinstance(obj, Dispatcher) or not getattr(obj._cache, "_cache_file", None) \
+                    or obj.targetoptions.get("parallel"):
+                continue
+            try:
+                index = obj._cache._cache_file._load_index()
+                magic = obj.targetctx.codegen().magic_tuple()
+                for key in index:
+                    if key[1] == magic and key[0] not in obj.overloads:
+                        obj.compile(key[0])
+                        loaded += 1
+            except Exception:  # noqa: BLE001 - numba internals; the job compiles or loads it itself
+                continue
+    return loaded

@@ -191,6 +191,10 @@ def _preload(modules) -> list[str]:
             loaded.append(name)
         except Exception:  # noqa: BLE001 - the job reports its own import errors
             pass
+    if "vleo.dsmc" in loaded:  # the kernels' machine code from numba's disk cache, loaded, not run
+        from vleo.dsmc._cache import load_cached_kernels
+
+        load_cached_kernels(*[m for n, m in list(sys.modules.items()) if n.startswith("vleo.") and m is not None])
     return loaded
 
 
