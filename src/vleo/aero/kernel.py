@@ -13,6 +13,7 @@ tabulated once per atmosphere and surface (`WallTable`) and interpolated per pan
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 from numpy.polynomial.legendre import leggauss
@@ -41,14 +42,24 @@ def chebyshev_order(s: float) -> int:
     return int(40 + 8 * np.ceil(s)) | 1
 
 
+@lru_cache(maxsize=64)
+def _gauss_legendre(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """numpy's leggauss(n), computed once per order in a process (read-only arrays): a wall table calls it
+    twice per species and Chebyshev node, and the orbit-decay study builds ~1000 tables (~15 % of its time)."""
+    x, w = leggauss(n)
+    x.flags.writeable = False
+    w.flags.writeable = False
+    return x, w
+
+
 def _polar_rule(s: float, n_radial: int, n_angle: int):
     """Nodes and weights in (w, phi): x = w cos phi (normal), t = w sin phi (tangential speed), w in
     [max(0, s - L), s + L], phi in [0, pi/2]; the weights include the Jacobian w."""
-    xr, wr = leggauss(n_radial)
+    xr, wr = _gauss_legendre(int(n_radial))
     lo, hi = max(0.0, s - RADIAL_HALF_WIDTH), s + RADIAL_HALF_WIDTH
     w = lo + 0.5 * (xr + 1.0) * (hi - lo)
     ww = 0.5 * (hi - lo) * wr * w
-    xa, wa = leggauss(n_angle)
+    xa, wa = _gauss_legendre(int(n_angle))
     phi = 0.25 * np.pi * (xa + 1.0)
     wphi = 0.25 * np.pi * wa
     return w, ww, phi, wphi

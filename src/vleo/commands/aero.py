@@ -113,7 +113,10 @@ def _plot(df, png_path, title):
     lines = np.unique(df[line_name])
     if len(lines) > 7:
         lines = lines[np.linspace(0, len(lines) - 1, 7).round().astype(int)]
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
+    # fixed margins: matplotlib's constrained layout costs ~0.2 s per figure (40 % of a database's CPU), and the
+    # study's panel-model step draws 78 of these
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    fig.subplots_adjust(left=0.07, right=0.985, bottom=0.13, top=0.88, wspace=0.25)
     for v in lines:
         d = df[df[line_name] == v].sort_values(x_name)
         label = f"{'sideslip' if line_name == 'sideslip_deg' else 'aoa'} {v:g} deg"
