@@ -170,7 +170,8 @@ def test_cross_checks_name_the_key(path, value, needle):
 
 
 BEYOND_THE_PAPER_RULES = {"dsmc_cll", "cll_equivalent", "cll_ranking", "app_dsmc", "mesh_appendage", "app_tables",
-                          "optimise_freeform", "mesh_freeform", "freeform_table", "decay_lifetimes"}
+                          "optimise_freeform", "mesh_freeform", "freeform_table", "decay_panels", "decay_scenario",
+                          "decay_lifetimes"}
 
 
 def test_paper_overlay_plans_the_papers_study_only(tmp_path):

@@ -132,3 +132,30 @@ def test_cli_scaled_panel_at_given_atmosphere(tmp_path, cylinder):
         assert meta["panel"] == panel and abs(meta["scale"] - 1.0) < tol
     assert main(["lifetime", "--mass", "4", "--body", str(res), "--panel-mesh", str(stl), "--atmosphere",
                  str(tmp_path / "missing.json"), "--out", str(tmp_path / "x.csv")]) == 2
+
+
+def test_state_round_trip_through_the_decay_panels_file_is_bit_identical(tmp_path, cylinder):
+    """`decay_panels` writes each body's panel state once; the scenario jobs rebuild the model from it. The
+    rebuilt model must give the same C_D A in every bit (the decay table is byte-identical either way), on a
+    convex body and on a shaded concave one, inside the interpolation box and outside it (exact path)."""
+    from vleo.study.decay import panel_key, read_panels, write_panels
+
+    ring = ring_body(2, resolution=MeshResolution(n_around=48))[0]
+    stls = []
+    for name, mesh in (("reference", cylinder), ("ring2", ring)):
+        stls.append(tmp_path / f"{name}.stl")
+        mesh.export(stls[-1])
+    cases = [("reference", 0.95, 0.95), ("ring2", 0.95, 0.95)]
+    assert write_panels(cases, stls, tmp_path / "panels.npz", 300.0) == 2
+    panels = read_panels(tmp_path / "panels.npz")
+    atms = _msis_atmospheres()
+    hot = Atmosphere(2500.0, 7600.0, {"O": 1e15, "N2": 1e14})  # outside the (T, V) box: evaluated exactly
+    for (body, a, g), stl in zip(cases, stls, strict=True):
+        from vleo.orbit.table import _load_mesh
+
+        direct = AeroPanel(_load_mesh(stl), Surface(a, g, 300.0))
+        state, t_w = panels[panel_key(body, a, g)]
+        rebuilt = AeroPanel.from_state(state, Surface(a, g, t_w))
+        assert t_w == 300.0 and rebuilt.convex == direct.convex == (body == "reference")
+        assert np.array_equal(rebuilt.cda_m2_many(atms), direct.cda_m2_many(atms))
+        assert rebuilt.cda_m2(hot) == direct.cda_m2(hot)

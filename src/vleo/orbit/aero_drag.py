@@ -123,10 +123,36 @@ class AeroPanel:
         self._area = np.bincount(inverse.ravel(), am.areas * lit)
         self._gamma = gamma[first]
         self._node_values: dict[str, np.ndarray] = {}
+        self._convex = bool(am.convex)
 
     @property
     def convex(self) -> bool:
-        return bool(self.aero_mesh.convex)
+        return self._convex
+
+    def state(self, species=None) -> dict:
+        """What the drag needs, as plain arrays (`from_state` rebuilds the model from them, equal in every
+        bit): the incidence classes (gamma, lit area), the convexity and C_k at the (T, V) nodes of each of
+        `species` (default: the NRLMSISE-00 species). The workflow's `decay_panels` step writes these once
+        per body so that the per-scenario decay jobs skip the mesh and the wall tables."""
+        from vleo.orbit.msis import SPECIES
+
+        out = {"gamma": self._gamma, "area": self._area, "convex": np.array(self._convex)}
+        for s in species or SPECIES:
+            out[f"nodes_{s}"] = self._species_values(s)
+        return out
+
+    @classmethod
+    def from_state(cls, state: dict, surface) -> AeroPanel:
+        """The model of `state()` (a dict or an npz mapping with the same keys) for `surface`; the mesh is
+        not kept (`aero_mesh` is None): every drag evaluation needs only the arrays."""
+        obj = cls.__new__(cls)
+        obj.mesh, obj.surface, obj.shading_samples, obj.varies = None, surface, 1, True
+        obj.aero_mesh = None
+        obj._gamma = np.asarray(state["gamma"], float)
+        obj._area = np.asarray(state["area"], float)
+        obj._convex = bool(state["convex"])
+        obj._node_values = {k[len("nodes_"):]: np.asarray(state[k], float) for k in state if k.startswith("nodes_")}
+        return obj
 
     def _drag(self, table) -> float:
         """sum_j A_j lit_j [p gamma + tau (1 - gamma^2)] of one wall table: drag in N (per unit number density

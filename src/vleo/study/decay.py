@@ -27,53 +27,121 @@ def _kind(body: str) -> str:
     return parse_body(body)["body"]
 
 
-def decay_study(rows, atm, mass_kg: float, scenarios, start_kms, start_date: str, reentry_km: float,
-                inclination_deg: float, eq4_altitude_km: float = 350.0, panel: str = "aero", **decay_kw):
-    """rows: [(body, alpha_t, g, dsmc RESULT.json, mesh STL)]. Returns (DataFrame with COLUMNS,
-    {(body, alpha_t, g, scenario, start_km): DecayResult}).
+def panel_key(body: str, alpha_t, g) -> str:
+    """Name of a body's entry in the `decay_panels` file."""
+    return f"{body}|{float(alpha_t)!r}|{float(g)!r}"
 
-    dlifetime_pct: against the reference at alpha_T = g = 0.95 (the paper's convention, study.grid.BASELINE)
-    under the same scenario and start altitude; dlifetime_same_surface_pct: against the reference at the
-    body's own surface (empty where the grid has none). lifetime_eq4_d: the paper's Eq. (4) at the start
-    altitude's Vallado row for the body's DSMC beta (only for start_km == eq4_altitude_km)."""
-    import pandas as pd
 
-    from vleo.orbit.decay import decay
-    from vleo.orbit.solar import scenario as make_scenario
+def write_panels(cases, meshes, path, wall_temperature_K: float = 300.0) -> int:
+    """The `decay_panels` step: for each (body, alpha_t, g) of `cases` the exact panel model's state
+    (`AeroPanel.state`: incidence classes and C_k at the (T, V) nodes) on its mesh, in one npz. This is the
+    DSMC-independent part of every body's decay drag; the per-scenario jobs only read it. Returns the count."""
+    from vleo.io import atomic_path
+    from vleo.orbit.aero_drag import AeroPanel
+    from vleo.orbit.table import _load_mesh
+    from vleo.physics.surface import Surface
+
+    arrays = {"keys": np.array([panel_key(*c) for c in cases]), "wall_temperature_K": np.array(wall_temperature_K)}
+    for i, ((_body, alpha_t, g), stl) in enumerate(zip(cases, meshes, strict=True)):
+        panel = AeroPanel(_load_mesh(stl), Surface(float(alpha_t), float(g), float(wall_temperature_K)))
+        for k, v in panel.state().items():
+            arrays[f"{i}/{k}"] = v
+    with atomic_path(path) as tmp:
+        with open(tmp, "wb") as fh:
+            np.savez(fh, **arrays)
+    return len(cases)
+
+
+def read_panels(path) -> dict:
+    """{panel_key: (state dict, wall temperature)} of a `write_panels` file."""
+    with np.load(path, allow_pickle=False) as z:
+        keys = [str(k) for k in z["keys"]]
+        t_w = float(z["wall_temperature_K"])
+        out = {}
+        for i, key in enumerate(keys):
+            pre = f"{i}/"
+            out[key] = ({k[len(pre):]: z[k] for k in z.files if k.startswith(pre)}, t_w)
+    return out
+
+
+def decay_models(rows, atm, panel: str = "aero", panels: dict | None = None) -> list:
+    """[(body, alpha_t, g, model, meta)] for rows [(body, alpha_t, g, dsmc RESULT.json, mesh STL)]: the panel
+    model on each mesh scaled to the body's DSMC C_D A at `atm` (`vleo.orbit.table.load_body`). With `panels`
+    (`read_panels`) the aero panel models are rebuilt from their stored state instead of from the meshes, the
+    same in every bit."""
     from vleo.orbit.table import load_body
-    from vleo.physics.lifetime import lifetime_days
 
     models = []
     for body, alpha_t, g, res_json, stl in rows:
-        model, meta = load_body(res_json, alpha_t, g, panel_mesh=stl, panel=panel, reference_atm=atm)
-        models.append((body, float(alpha_t), float(g), model, meta))
-    from vleo.orbit.decay import YEAR_S
-    from vleo.orbit.solar import parse_date
+        key = panel_key(body, alpha_t, g)
+        if panels is not None and panel == "aero" and key in panels:
+            from vleo.errors import VleoInputError
+            from vleo.orbit.aero_drag import AeroPanel, dsmc_scaled_aero
+            from vleo.physics.surface import Surface
 
+            const, meta = load_body(res_json, alpha_t, g)  # the DSMC C_D A (and the checks of its surface)
+            state, t_w = panels[key]
+            from vleo.io import read_json
+
+            t_dsmc = float(read_json(res_json).get("wall_temperature_K", 300.0))  # as load_body's surface
+            if t_dsmc != t_w:
+                raise VleoInputError(f"{res_json}: wall temperature {t_dsmc!r} K, the decay panels have {t_w!r} K")
+            surface = Surface(meta["alpha_t"], meta["g"], t_w)
+            model = dsmc_scaled_aero(None, surface, const.cda, atm, panel=AeroPanel.from_state(state, surface))
+            meta.update(panel=panel, scale=model.factor, dsmc_cda_m2=const.cda,
+                        source=f"{res_json} scaled {panel} panel (decay panels, factor {model.factor:.4f})")
+        else:
+            model, meta = load_body(res_json, alpha_t, g, panel_mesh=stl, panel=panel, reference_atm=atm)
+        models.append((body, float(alpha_t), float(g), model, meta))
+    return models
+
+
+def scenario_rows(models, mass_kg: float, scenario_name: str, start_kms, start_date: str, reentry_km: float,
+                  inclination_deg: float, eq4_altitude_km: float = 350.0, **decay_kw) -> tuple:
+    """Every body of `models` (`decay_models`) flown under one scenario from each start altitude. Returns
+    (rows: list of dicts, the table's columns without the reference comparisons, in the order start
+    altitude, body; {(body, alpha_t, g, scenario, start_km): DecayResult}). The scenarios are independent
+    (each has its own atmosphere cache), so a study may run them in separate processes."""
+    from vleo.orbit.decay import YEAR_S, decay
+    from vleo.orbit.solar import parse_date
+    from vleo.orbit.solar import scenario as make_scenario
+    from vleo.physics.lifetime import lifetime_days
+
+    scen = make_scenario(scenario_name)
     out, results = [], {}
     max_years = float(decay_kw.pop("max_years", 30.0))
+    years = max_years
+    if scen.coverage is not None:  # stop (no re-entry) before the solar-cycle model ends
+        left = (scen.coverage[1] - parse_date(start_date)) / np.timedelta64(1, "s") - CYCLE_END_MARGIN_S
+        years = min(years, left / YEAR_S)
     for start_km in map(float, start_kms):
-        for scen in map(make_scenario, scenarios):
-            years = max_years
-            if scen.coverage is not None:  # stop (no re-entry) before the solar-cycle model ends
-                left = (scen.coverage[1] - parse_date(start_date)) / np.timedelta64(1, "s") - CYCLE_END_MARGIN_S
-                years = min(years, left / YEAR_S)
-            for body, alpha_t, g, model, meta in models:
-                r = decay(model, mass_kg, start_km, scen, start_date, reentry_km, inclination_deg,
-                          max_years=years, **decay_kw)
-                results[(body, alpha_t, g, scen.name, start_km)] = r
-                beta = mass_kg / meta["dsmc_cda_m2"]
-                eq4 = float(lifetime_days(beta, start_km)) if start_km == float(eq4_altitude_km) else np.nan
-                out.append({"body": body, "kind": _kind(body), "alpha_t": alpha_t, "g": g, "scenario": scen.name,
-                            "start_km": start_km, "reentry_km": float(reentry_km),
-                            "start_date": r.inputs["start_date"], "inclination_deg": float(inclination_deg),
-                            "mass_kg": float(mass_kg), "convex": getattr(getattr(model, "base", model), "convex", None),
-                            "cda_dsmc_m2": meta["dsmc_cda_m2"],
-                            "panel_scale": meta["scale"], "cda_start_m2": float(r.cda_m2[0]),
-                            "beta_start_kg_m2": mass_kg / float(r.cda_m2[0]),
-                            "lifetime_d": r.lifetime_d if r.reentered else np.inf, "lifetime_eq4_d": eq4,
-                            "reentered": bool(r.reentered)})
-    df = pd.DataFrame(out)
+        for body, alpha_t, g, model, meta in models:
+            r = decay(model, mass_kg, start_km, scen, start_date, reentry_km, inclination_deg,
+                      max_years=years, **decay_kw)
+            results[(body, alpha_t, g, scen.name, start_km)] = r
+            beta = mass_kg / meta["dsmc_cda_m2"]
+            eq4 = float(lifetime_days(beta, start_km)) if start_km == float(eq4_altitude_km) else np.nan
+            out.append({"body": body, "kind": _kind(body), "alpha_t": alpha_t, "g": g, "scenario": scen.name,
+                        "start_km": start_km, "reentry_km": float(reentry_km),
+                        "start_date": r.inputs["start_date"], "inclination_deg": float(inclination_deg),
+                        "mass_kg": float(mass_kg), "convex": getattr(getattr(model, "base", model), "convex", None),
+                        "cda_dsmc_m2": meta["dsmc_cda_m2"],
+                        "panel_scale": meta["scale"], "cda_start_m2": float(r.cda_m2[0]),
+                        "beta_start_kg_m2": mass_kg / float(r.cda_m2[0]),
+                        "lifetime_d": r.lifetime_d if r.reentered else np.inf, "lifetime_eq4_d": eq4,
+                        "reentered": bool(r.reentered)})
+    return out, results
+
+
+def decay_table(rows, start_kms, scenarios):
+    """The decay table (COLUMNS) from the rows of every scenario (`scenario_rows`, any order): ordered by
+    start altitude, scenario (as listed), body, with the comparisons against the reference (`decay_study`)."""
+    import pandas as pd
+
+    s_order = {float(k): i for i, k in enumerate(start_kms)}
+    c_order = {str(n): i for i, n in enumerate(scenarios)}
+    rows = sorted(rows, key=lambda r: (s_order[float(r["start_km"])], c_order[r["scenario"]]))  # stable: bodies
+    df = pd.DataFrame(rows)
     df["dlifetime_pct"] = np.nan
     df["dlifetime_same_surface_pct"] = np.nan
     ref = df[df["body"] == BASELINE[0]]
@@ -86,7 +154,77 @@ def decay_study(rows, atm, mass_kg: float, scenarios, start_kms, start_date: str
         if len(own):
             df.at[i, "dlifetime_same_surface_pct"] = 100.0 * (row["lifetime_d"] / own["lifetime_d"].iloc[0] - 1.0)
     df["decay_over_eq4"] = df["lifetime_d"] / df["lifetime_eq4_d"]
-    return df[COLUMNS], results
+    return df[COLUMNS]
+
+
+def write_scenario(rows, results, rows_path, curves_path) -> None:
+    """The `decay_scenario` step's files: the rows (JSON; floats as Python writes them, so they read back in
+    every bit; inf and nan as JSON's Infinity and NaN) with each curve's key, and the curves (npz)."""
+    import json
+
+    from vleo.io import atomic_path
+
+    keys = list(results)
+    doc = {"rows": rows, "curves": [{"key": list(k), "lifetime_s": float(results[k].lifetime_s),
+                                     "reentered": bool(results[k].reentered)} for k in keys]}
+    arrays = {}
+    for i, k in enumerate(keys):
+        arrays[f"{i}/t_s"] = results[k].t_s
+        arrays[f"{i}/altitude_km"] = results[k].altitude_km
+    with atomic_path(curves_path) as tmp:
+        with open(tmp, "wb") as fh:
+            np.savez(fh, **arrays)
+    with atomic_path(rows_path) as tmp:
+        tmp.write_text(json.dumps(doc, indent=1) + "\n")
+
+
+def read_scenarios(rows_paths, curves_paths) -> tuple:
+    """(rows of every scenario, {key: DecayResult with the altitude curve}) from `write_scenario` files."""
+    import json
+    from pathlib import Path
+
+    from vleo.orbit.decay import DecayResult
+
+    rows, results = [], {}
+    empty = np.empty(0)
+    for rp, cp in zip(rows_paths, curves_paths, strict=True):
+        doc = json.loads(Path(rp).read_text())
+        rows += doc["rows"]
+        with np.load(cp, allow_pickle=False) as z:
+            for i, c in enumerate(doc["curves"]):
+                body, a, g, scen, start = c["key"]
+                results[(body, float(a), float(g), scen, float(start))] = DecayResult(
+                    c["lifetime_s"], c["reentered"], z[f"{i}/t_s"], z[f"{i}/altitude_km"], empty, empty, empty,
+                    empty, empty, empty)
+    return rows, results
+
+
+def decay_study(rows, atm, mass_kg: float, scenarios, start_kms, start_date: str, reentry_km: float,
+                inclination_deg: float, eq4_altitude_km: float = 350.0, panel: str = "aero", panels=None,
+                **decay_kw):
+    """rows: [(body, alpha_t, g, dsmc RESULT.json, mesh STL)]. Returns (DataFrame with COLUMNS,
+    {(body, alpha_t, g, scenario, start_km): DecayResult}); in one process what the workflow runs as
+    `decay_panels`, one `decay_scenario` per scenario and `decay_lifetimes`.
+
+    dlifetime_pct: against the reference at alpha_T = g = 0.95 (the paper's convention, study.grid.BASELINE)
+    under the same scenario and start altitude; dlifetime_same_surface_pct: against the reference at the
+    body's own surface (empty where the grid has none). lifetime_eq4_d: the paper's Eq. (4) at the start
+    altitude's Vallado row for the body's DSMC beta (only for start_km == eq4_altitude_km)."""
+    models = decay_models(rows, atm, panel, panels)
+    out, results = [], {}
+    for name in scenarios:
+        r, res = scenario_rows(models, mass_kg, name, start_kms, start_date, reentry_km, inclination_deg,
+                               eq4_altitude_km, **dict(decay_kw))
+        out += r
+        results.update(res)
+    return decay_table(out, start_kms, [make_name(n) for n in scenarios]), results
+
+
+def make_name(scenario) -> str:
+    """The table's name of a scenario given as in the config."""
+    from vleo.orbit.solar import scenario as make_scenario
+
+    return make_scenario(scenario).name
 
 
 def _surface_label(alpha_t, g) -> str:
@@ -203,5 +341,7 @@ def decay_markdown(df) -> str:
     return "\n".join(lines + _md(df[cols])) + "\n"
 
 
-__all__ = ["COLUMNS", "altitude_figure", "best_per_surface", "decay_cases", "decay_markdown", "decay_study",
+__all__ = ["COLUMNS", "altitude_figure", "best_per_surface", "decay_cases", "decay_markdown", "decay_models",
+           "decay_study", "decay_table", "panel_key", "read_panels", "read_scenarios", "scenario_rows",
+           "write_panels", "write_scenario",
            "ranking", "ranking_markdown"]
