@@ -61,6 +61,31 @@ def test_closest_hit_matches_brute_force_and_tree_is_sound():
     assert np.allclose(t[hit], ref[hit], rtol=1e-10, atol=1e-12)
 
 
+def test_rays_parallel_to_box_faces_match_brute_force():
+    """Rays with one or two zero direction components take the general slab test (the others choose their
+    entry planes once per ray): both paths must find brute force's hits, along +-x, +-y, +-z and in the
+    coordinate planes, from origins inside and outside the spheres' boxes."""
+    rng = np.random.default_rng(5)
+    mesh = trimesh.creation.icosphere(subdivisions=2, radius=1.0)
+    mesh = trimesh.util.concatenate([mesh, mesh.copy().apply_translation([2.5, 0.3, 0.0])])
+    bvh = build_bvh(mesh.vertices, mesh.faces)
+    n = 20000
+    o = rng.uniform(-3, 5, (n, 3))
+    d = rng.normal(size=(n, 3))
+    zero = rng.integers(0, 3, size=(n, 2))
+    half = np.arange(n // 2)
+    d[half, zero[half, 0]] = 0.0  # one zero component
+    rest = np.arange(n // 2, n)
+    d[rest, zero[rest, 0]] = 0.0  # two (or, when both picks agree, one)
+    d[rest, zero[rest, 1]] = 0.0
+    d /= np.linalg.norm(d, axis=1)[:, None]
+    t, tri = cast(bvh, o, d)
+    ref = brute_force(mesh, o, d)
+    hit = np.isfinite(ref)
+    assert hit.sum() > 1000 and np.array_equal(tri >= 0, hit)
+    assert np.allclose(t[hit], ref[hit], rtol=1e-10, atol=1e-12)
+
+
 def test_watertight_rays_through_vertices_and_edges_hit():
     mesh = trimesh.creation.icosphere(subdivisions=3, radius=1.0)
     bvh = build_bvh(mesh.vertices, mesh.faces)

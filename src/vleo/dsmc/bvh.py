@@ -276,6 +276,20 @@ def _slab(ox, oy, oz, ix, iy, iz, fx, fy, fz, nodes, node, tmax):
 
 
 @njit(cache=True, inline="always")
+def _slab_sorted(ox, oy, oz, ix, iy, iz, nx, ny, nz, nodes, node, tmax):
+    """`_slab` for a ray with no zero direction component, the near plane of each axis chosen once per ray:
+    column nx (ny, nz) of a node row is the x (y, z) plane the ray enters by (lo when the component is
+    positive, hi when negative) and column (nx + 3) % 6 the one it leaves by. The products are `_axis`'s, so
+    entry and exit distances are the same numbers; only the per-box compare-and-swap is gone."""
+    tn = max(max(0.0, (nodes[node, nx] - ox) * ix), max((nodes[node, ny] - oy) * iy, (nodes[node, nz] - oz) * iz))
+    tf = min(min(tmax, (nodes[node, (nx + 3) % 6] - ox) * ix),
+             min((nodes[node, (ny + 3) % 6] - oy) * iy, (nodes[node, (nz + 3) % 6] - oz) * iz))
+    if tn <= tf * (1.0 + 2.4e-15) + 1e-300:
+        return tn
+    return np.inf
+
+
+@njit(cache=True, inline="always")
 def _safe_inv(x):
     if x == 0.0:
         return 0.0  # unused: the slab test treats this axis as parallel
@@ -301,6 +315,8 @@ def closest_hit(ox, oy, oz, dx, dy, dz, tmax, skip, nodes, links, tris, order, s
     (t, triangle in BVH order or -1)."""
     ix, iy, iz = _safe_inv(dx), _safe_inv(dy), _safe_inv(dz)
     fx, fy, fz = dx == 0.0, dy == 0.0, dz == 0.0
+    flat = fx or fy or fz  # a ray parallel to a slab takes `_slab`'s general test
+    nx, ny, nz = (0 if dx > 0.0 else 3), (1 if dy > 0.0 else 4), (2 if dz > 0.0 else 5)  # entry planes
     # ray-dependent shear of the watertight test: z along the dominant direction component
     ax, ay, az = abs(dx), abs(dy), abs(dz)
     if ax >= ay and ax >= az:
@@ -352,8 +368,12 @@ def closest_hit(ox, oy, oz, dx, dy, dz, tmax, skip, nodes, links, tris, order, s
         else:
             left = links[node, ROW_FIRST]
             right = left + 1
-            tl = _slab(ox, oy, oz, ix, iy, iz, fx, fy, fz, nodes, left, best_t)
-            tr = _slab(ox, oy, oz, ix, iy, iz, fx, fy, fz, nodes, right, best_t)
+            if flat:
+                tl = _slab(ox, oy, oz, ix, iy, iz, fx, fy, fz, nodes, left, best_t)
+                tr = _slab(ox, oy, oz, ix, iy, iz, fx, fy, fz, nodes, right, best_t)
+            else:
+                tl = _slab_sorted(ox, oy, oz, ix, iy, iz, nx, ny, nz, nodes, left, best_t)
+                tr = _slab_sorted(ox, oy, oz, ix, iy, iz, nx, ny, nz, nodes, right, best_t)
             if tl < np.inf:
                 if tr < np.inf:  # visit the nearer child first, keep the other with its entry distance
                     if tr < tl:
