@@ -41,29 +41,80 @@ def draw_mesh(ax, mesh, title: str | None = None, color=_BASE):
         ax.set_title(title, fontsize=9)
 
 
-def _save(fig, png_path):
+# Fixed borders, in inches (left, bottom, right, top), cut off matplotlib's default subplot layout
+# (left 0.125, right 0.9, bottom 0.11, top 0.88 of the figure): what savefig(bbox_inches="tight") cropped, less
+# ~0.09 in of padding. savefig(bbox_inches="tight") draws every figure twice (once to measure, once to write),
+# and the 3D facets are most of a mesh job's CPU. A 3D axes' extent is set by its box, not by the body, so the
+# crop is the same for every body: measured over all 73 bodies, 3 rings and 14 shape figures of the full study
+# (content margins varied by < 0.13 in, on the right only; a render_shapes of n bodies crops the same). That
+# holds for bodies elongated along the flow (_fits_fixed); others fall back to bbox_inches="tight".
+_TRIM_BODY = (1.15, 0.30, 0.62, 0.14)  # with a title (centred over the axes, it sets the left edge)
+_TRIM_BODY_UNTITLED = (1.42, 0.30, 0.62, 0.33)
+_TRIM_RING = (1.58, 0.30, 0.96, 0.14)
+_TRIM_SHAPES = (1.56, 0.28, 0.49, 0.0)
+
+
+def _fits_fixed(*meshes) -> bool:
+    """Whether the fixed trims hold for these bodies (x: the flow). Swept over boxes of extents 1 x y x z (y 0.05-2,
+    z 0.05-0.8), render_body and a 3-body render_shapes: every side keeps >= 0.02 in for y <= 1.5 and z <= 0.5,
+    as every body of the study does (at most y = 1.0 x, the two-wing at cant 0, and z = 0.36 x); a taller body's
+    3D box reaches below its axes (0.2 in cut at z = 0.8 x), and a far wider one (y = 10 x) past the left edge."""
+    for mesh in meshes:
+        ex, ey, ez = np.asarray(mesh.bounds[1]) - np.asarray(mesh.bounds[0])
+        if ey > 1.5 * ex or ez > 0.5 * ex:
+            return False
+    return True
+
+
+def _figure(width_in, height_in, trim, wspace=0.2):
+    """A figure whose axes keep the size and place (in inches) they had in the default layout of a
+    width x height figure, on a canvas with the `trim` borders cut off: the drawing bbox_inches="tight" gave."""
+    left, bottom, right, top = trim
+    w, h = width_in - left - right, height_in - bottom - top
+    fig = plt.figure(figsize=(w, h))
+    fig.subplots_adjust(left=(0.125 * width_in - left) / w, right=(0.9 * width_in - left) / w,
+                        bottom=(0.11 * height_in - bottom) / h, top=(0.88 * height_in - bottom) / h, wspace=wspace)
+    return fig
+
+
+def _at(width_in, height_in, trim, x, y):
+    """The point at fractions (x, y) of the untrimmed width x height figure, as fractions of the trimmed one."""
+    left, bottom, right, top = trim
+    return (x * width_in - left) / (width_in - left - right), (y * height_in - bottom) / (height_in - bottom - top)
+
+
+def _save(fig, png_path, fixed: bool = True):
+    """Write at 150 dpi; `fixed`: the layout's margins hold (one draw), else crop to the drawing (two draws)."""
     png_path = Path(png_path)
     with atomic_path(png_path) as tmp:
-        fig.savefig(tmp, dpi=150, format="png", bbox_inches="tight")
+        fig.savefig(tmp, dpi=150, format="png", bbox_inches=None if fixed else "tight")
     plt.close(fig)
     return png_path
 
 
 def render_body(mesh, png_path, title: str | None = None):
     """One body, one PNG (the paper's 3D-shape figures)."""
-    fig = plt.figure(figsize=(6.0, 3.6))
-    draw_mesh(fig.add_subplot(projection="3d"), mesh, title)
-    return _save(fig, png_path)
+    trim = _TRIM_BODY if title else _TRIM_BODY_UNTITLED
+    fig = _figure(6.0, 3.6, trim)
+    draw_mesh(fig.add_subplot(projection="3d"), mesh)
+    if title:
+        # a figure text hung from where the axes title's top was (0.19 in above the axes box), not an axes title:
+        # matplotlib lifts an axes title clear of its axes, so a long title that wraps would grow off the canvas;
+        # this one grows down into the empty band above the 3D box
+        fig.text(*_at(6.0, 3.6, trim, (0.125 + 0.9) / 2, 0.88 + 0.19 / 3.6), title, fontsize=9, ha="center", va="top",
+                 wrap=True)
+    return _save(fig, png_path, _fits_fixed(mesh))
 
 
 def render_shapes(meshes: dict, png_path, title: str | None = None):
     """Side-by-side figure of several bodies, e.g. {'(a) rotated': m_a, '(b) extruded': m_b, '(c) overlap': m_c}."""
-    fig = plt.figure(figsize=(4.2 * len(meshes), 3.4))
+    fig = _figure(4.2 * len(meshes), 3.4, _TRIM_SHAPES)
     for i, (label, mesh) in enumerate(meshes.items()):
         draw_mesh(fig.add_subplot(1, len(meshes), i + 1, projection="3d"), mesh, label)
     if title:
-        fig.suptitle(title, fontsize=10)
-    return _save(fig, png_path)
+        x, y = _at(4.2 * len(meshes), 3.4, _TRIM_SHAPES, 0.5, 0.98)  # the default suptitle place
+        fig.suptitle(title, fontsize=10, x=x, y=y)
+    return _save(fig, png_path, _fits_fixed(*meshes.values()))
 
 
 def render_ring(design, mesh, png_path, n_rays: int = 9):
@@ -71,7 +122,9 @@ def render_ring(design, mesh, png_path, n_rays: int = 9):
     paper's ring figure."""
     from vleo.geometry.rings import trace_meridional_rays
 
-    fig = plt.figure(figsize=(10.0, 3.6))
+    # 0.6 in wider than the old 10 in, all of it between the panels (wspace 0.2 -> 0.37 keeps both axes' widths):
+    # the section's y label and ticks used to overlap the 3D panel's z tick labels
+    fig = _figure(10.6, 3.6, _TRIM_RING, wspace=0.37)
     draw_mesh(fig.add_subplot(1, 2, 1, projection="3d"), mesh, f"ring ({design.kind})")
     ax = fig.add_subplot(1, 2, 2)
     x, r = design.contour()
@@ -88,4 +141,4 @@ def render_ring(design, mesh, png_path, n_rays: int = 9):
     ax.set_xlabel("x / m (flow)")
     ax.set_ylabel("r / m")
     ax.set_title(f"meridional section, theta = {design.mirror_angle_deg:.2f} deg", fontsize=9)
-    return _save(fig, png_path)
+    return _save(fig, png_path, _fits_fixed(mesh))  # the section keeps its aspect inside its axes: never cut
