@@ -22,7 +22,7 @@ def _cast(o, d, skip, nodes, links, tris, order, stack_size):
 
 
 def cast(bvh, o, d, skip=-1):
-    return _cast(o, d, skip, bvh.rows, bvh.links, bvh.tris, bvh.tri_index, bvh.stack_size)
+    return _cast(o, d, skip, bvh.child_rows, bvh.child_links, bvh.tris, bvh.tri_index, bvh.stack_size)
 
 
 def brute_force(mesh, o, d):
@@ -114,7 +114,7 @@ def test_deep_tree_builds_and_traverses():
     v = np.concatenate([np.stack([x, zero, zero], 1), np.stack([x, one, zero], 1), np.stack([x, zero, one], 1)])
     f = np.stack([np.arange(n), n + np.arange(n), 2 * n + np.arange(n)], 1)
     bvh = build_bvh(v, f)
-    assert bvh.depth() > 128 and bvh.stack_size == bvh.depth()
+    assert bvh.depth() > 128 and bvh.stack_size == bvh.depth() + 1  # + 1: the traversal's virtual root
     assert sorted(bvh.tri_index) == list(range(n))
     # rays along -x from beyond the last triangle: the nearest hit is the outermost triangle
     o = np.array([[2.0 * x[-1], 0.2, 0.2], [0.5 * x[-1], 0.3, 0.1]])
@@ -181,7 +181,7 @@ def test_ties_go_to_the_smallest_face_number_whatever_the_tree():
     for bvh in _trees(mesh):
         t, tri = cast(bvh, o, d)
         face = _faces(bvh, tri)
-        t_rev, tri_rev = _cast(o, d, -1, bvh.rows, bvh.links, bvh.tris, -bvh.tri_index, bvh.stack_size)
+        t_rev, tri_rev = _cast(o, d, -1, bvh.child_rows, bvh.child_links, bvh.tris, -bvh.tri_index, bvh.stack_size)
         face_rev = _faces(bvh, tri_rev)
         assert (face >= 0).all() and np.array_equal(t, t_rev)
         assert (face <= face_rev).all() and (face < face_rev).sum() >= len(pts) // 2
@@ -209,3 +209,37 @@ def test_packed_node_rows_hold_each_node_and_contain_its_subtree():
         else:
             inside = np.concatenate([rows[f:f + 2, :3], rows[f:f + 2, 3:6]])[:, None, :]
         assert (inside >= lo).all() and (inside <= hi).all(), node
+
+
+def test_child_rows_hold_each_childs_box_rounded_outwards_and_its_links():
+    """The traversal's float32 child rows (`pack_child_rows`): each inner node's row holds both children's
+    boxes, never smaller than the float64 ones (a ray that reaches a triangle always opens its boxes), within
+    one float32 step of them, and links that lead to the same child (a row) or leaf (first, count); row 0's left
+    child is the root and its right child an empty box no ray enters."""
+    from vleo.dsmc.bvh import C_LEFT, C_LEFT_COUNT, pack_child_rows
+
+    mesh = trimesh.creation.icosphere(subdivisions=3, radius=0.37).apply_translation([0.3, -0.1, 2.0])
+    bvh = build_bvh(mesh.vertices, mesh.faces)
+    rows, ints = pack_child_rows(bvh.nodes, bvh.first, bvh.count)
+    assert rows.ctypes.data % 64 == 0 and rows.shape[1] == 16 and ints.base is not None
+    inner = np.nonzero(bvh.count == 0)[0]
+    assert rows.shape[0] == len(inner) + 1
+    row_node = np.concatenate([[-1], inner])  # the node each row describes (-1: the virtual root)
+    seen = 0
+    for r in range(rows.shape[0]):
+        kids = [0, None] if r == 0 else [bvh.first[row_node[r]], bvh.first[row_node[r]] + 1]
+        for side, node in enumerate(kids):
+            box = rows[r, 6 * side:6 * side + 6].astype(np.float64)
+            if node is None:
+                assert (box[:3] > box[3:]).all()  # empty
+                continue
+            lo, hi = bvh.nodes[node, :3], bvh.nodes[node, 3:]
+            assert (box[:3] <= lo).all() and (box[3:] >= hi).all()
+            assert np.allclose(box[:3], lo, rtol=2.4e-7, atol=0) and np.allclose(box[3:], hi, rtol=2.4e-7, atol=0)
+            ref, cnt = ints[r, C_LEFT + side], ints[r, C_LEFT_COUNT + side]
+            if bvh.count[node] > 0:
+                assert ref == -bvh.first[node] - 1 and cnt == bvh.count[node]
+            else:
+                assert row_node[ref] == node and cnt == 0
+            seen += 1
+    assert seen == bvh.n_nodes

@@ -49,6 +49,66 @@ def pack_rows(nodes: np.ndarray, first: np.ndarray, count: np.ndarray) -> tuple[
     return rows, links
 
 
+# The traversal's layout (`pack_child_rows`): one 64-byte row per inner node holding both children's boxes in
+# float32, rounded outwards, and their links as int32: columns 0-5 the left child's box (lo xyz, hi xyz), 6-11
+# the right one's, then (read as int32) 12/13 the left/right child's row (>= 0) or, for a leaf, -(first + 1),
+# and 14/15 the leaf's triangle count. A visit reads one cache line for both boxes (the float64 rows took two
+# lines, one per child) and the tree takes a quarter of the memory, which matters once it outgrows the caches
+# (82k triangles: 1.7 MB against 3.4 MB). The boxes only grow by the rounding, so the traversal may open a box
+# it would have skipped but never skips one it needed: the closest hit, found by the same triangle test, is the
+# same. Row 0 is a virtual root whose left child is the tree's root and whose right child is empty.
+CHILD_ROW_WIDTH = 16
+C_LEFT, C_RIGHT, C_LEFT_COUNT, C_RIGHT_COUNT = 12, 13, 14, 15
+LEAF_CODE = 2**31  # a stack entry (int64) packs a leaf as -(first * LEAF_CODE + count) - 1 (int32 fields)
+
+
+def _aligned_f32_rows(n_rows: int) -> np.ndarray:
+    raw = np.zeros(n_rows * CHILD_ROW_WIDTH * 4 + 64, np.uint8)
+    off = (-raw.ctypes.data) % 64
+    return raw[off:off + n_rows * CHILD_ROW_WIDTH * 4].view(np.float32).reshape(n_rows, CHILD_ROW_WIDTH)
+
+
+def _f32_out(x: np.ndarray, down: bool) -> np.ndarray:
+    """x rounded to float32 away from the box's inside: down for lower corners, up for upper ones (beyond
+    float32's range: +-inf or its largest finite value, still outside the box)."""
+    with np.errstate(over="ignore"):
+        y = x.astype(np.float32)
+    if down:
+        m = y.astype(np.float64) > x
+        y[m] = np.nextafter(y[m], np.float32(-np.inf))
+    else:
+        m = y.astype(np.float64) < x
+        y[m] = np.nextafter(y[m], np.float32(np.inf))
+    return y
+
+
+def pack_child_rows(nodes: np.ndarray, first: np.ndarray, count: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(rows float32 (K, 16), the same memory as int32) of the binary tree `nodes`/`first`/`count` (Bvh): the
+    traversal's layout (see CHILD_ROW_WIDTH), row 0 the virtual root, then one row per inner node."""
+    if len(first) >= 2**31 - 1:
+        raise ValueError(f"{len(first)} BVH nodes do not fit the traversal's int32 links")
+    inner = np.nonzero(count == 0)[0]
+    row_of = np.full(len(first), -1, np.int64)
+    row_of[inner] = np.arange(1, len(inner) + 1)
+    rows = _aligned_f32_rows(len(inner) + 1)
+    ints = rows.view(np.int32)
+    # the virtual root: left child the tree's root, right child an empty box (lo = +inf > hi = -inf)
+    rows[0, 0:3], rows[0, 3:6] = _f32_out(nodes[0, :3], True), _f32_out(nodes[0, 3:], False)
+    rows[0, 6:9], rows[0, 9:12] = np.inf, -np.inf
+    ints[0, C_LEFT] = row_of[0] if count[0] == 0 else -first[0] - 1
+    ints[0, C_LEFT_COUNT] = count[0]
+    ints[0, C_RIGHT], ints[0, C_RIGHT_COUNT] = 0, 0  # never reached: its box is empty
+    r = row_of[inner]
+    for side, off in ((0, 0), (1, 6)):
+        ch = first[inner] + side
+        rows[r, off:off + 3] = _f32_out(nodes[ch, :3], True)
+        rows[r, off + 3:off + 6] = _f32_out(nodes[ch, 3:], False)
+        leaf = count[ch] > 0
+        ints[r, C_LEFT + side] = np.where(leaf, -first[ch] - 1, row_of[ch])
+        ints[r, C_LEFT_COUNT + side] = np.where(leaf, count[ch], 0)
+    return rows, ints
+
+
 @dataclass
 class Bvh:
     """Nodes: `nodes` (M, 6) boxes, lo xyz then hi xyz; `first`, `count`: a leaf holds triangles
@@ -66,10 +126,14 @@ class Bvh:
     levels: int
     rows: np.ndarray = None
     links: np.ndarray = None
+    child_rows: np.ndarray = None
+    child_links: np.ndarray = None
 
     def __post_init__(self):
         if self.rows is None:
             self.rows, self.links = pack_rows(self.nodes, self.first, self.count)
+        if self.child_rows is None:
+            self.child_rows, self.child_links = pack_child_rows(self.nodes, self.first, self.count)
 
     @property
     def n_nodes(self) -> int:
@@ -78,14 +142,14 @@ class Bvh:
     @property
     def stack_size(self) -> int:
         """Traversal stack entries a closest-hit query on this tree needs (with headroom)."""
-        return max(STACK_SIZE, self.levels)
+        return max(STACK_SIZE, self.levels + 1)  # + 1: the virtual root
 
     def depth(self) -> int:
         return self.levels
 
     def arrays(self) -> BvhArrays:
         """The tree as the tracing kernel's record."""
-        return BvhArrays(self.rows, self.links, self.tris, self.normal, self.tri_index, self.stack_size)
+        return BvhArrays(self.child_rows, self.child_links, self.tris, self.normal, self.tri_index, self.stack_size)
 
 
 @njit(cache=True)
@@ -302,20 +366,41 @@ def _pick(k, x, y, z):
     return x if k == 0 else (y if k == 1 else z)
 
 
+@njit(cache=True, inline="always")
+def _child_box(ox, oy, oz, ix, iy, iz, fx, fy, fz, flat, nx, ny, nz, rows, r, off, tmax):
+    """Entry distance of the ray into the float32 box at columns off..off+5 of child row r (`pack_child_rows`),
+    or inf when it misses within [0, tmax]: `_slab_sorted` for a ray with no zero direction component,
+    `_axis`'s general test otherwise. The float32 corners are exact in float64, so the arithmetic is `_slab`'s."""
+    if flat:
+        tn, tf = _axis(ox, ix, fx, np.float64(rows[r, off]), np.float64(rows[r, off + 3]), 0.0, tmax)
+        tn, tf = _axis(oy, iy, fy, np.float64(rows[r, off + 1]), np.float64(rows[r, off + 4]), tn, tf)
+        tn, tf = _axis(oz, iz, fz, np.float64(rows[r, off + 2]), np.float64(rows[r, off + 5]), tn, tf)
+    else:
+        tn = max(max(0.0, (np.float64(rows[r, off + nx]) - ox) * ix),
+                 max((np.float64(rows[r, off + ny]) - oy) * iy, (np.float64(rows[r, off + nz]) - oz) * iz))
+        tf = min(min(tmax, (np.float64(rows[r, off + (nx + 3) % 6]) - ox) * ix),
+                 min((np.float64(rows[r, off + (ny + 3) % 6]) - oy) * iy,
+                     (np.float64(rows[r, off + (nz + 3) % 6]) - oz) * iz))
+    if tn <= tf * (1.0 + 2.4e-15) + 1e-300:
+        return tn
+    return np.inf
+
+
 # error_model="numpy": divisions skip Python's zero check (no divisor here can be zero: det == 0 is
 # rejected before dividing, and the dominant component of a unit direction is >= 1/sqrt(3))
 @njit(cache=True, error_model="numpy")
-def closest_hit(ox, oy, oz, dx, dy, dz, tmax, skip, nodes, links, tris, order, stack, stack_t):
+def closest_hit(ox, oy, oz, dx, dy, dz, tmax, skip, rows, links, tris, order, stack, stack_t):
     """Nearest triangle hit by the ray o + t d, 0 < t < tmax, ignoring triangle `skip` (the one the ray
     leaves from). Watertight: a ray through a shared edge or vertex hits at least one of its triangles.
     Ties (triangles at exactly the same t, e.g. a ray through a shared edge) go to the smallest mesh face
     number `order[tri]`, so the answer depends neither on the tree's shape nor on the order it is walked.
-    nodes, links: the packed node rows (`pack_rows`: box, then first/count read through `links`); tris:
-    (T, 9) vertices in BVH order; stack, stack_t: scratch (node ids and their entry distances). Returns
-    (t, triangle in BVH order or -1)."""
+    rows, links: the child rows (`pack_child_rows`: both children's float32 boxes, then their links read
+    through the int32 view `links`); tris: (T, 9) vertices in BVH order; stack, stack_t: scratch (child codes:
+    a row >= 0 or a leaf -(first * LEAF_CODE + count) - 1, and their entry distances). Returns (t, triangle in
+    BVH order or -1)."""
     ix, iy, iz = _safe_inv(dx), _safe_inv(dy), _safe_inv(dz)
     fx, fy, fz = dx == 0.0, dy == 0.0, dz == 0.0
-    flat = fx or fy or fz  # a ray parallel to a slab takes `_slab`'s general test
+    flat = fx or fy or fz  # a ray parallel to a slab takes `_axis`'s general test
     nx, ny, nz = (0 if dx > 0.0 else 3), (1 if dy > 0.0 else 4), (2 if dz > 0.0 else 5)  # entry planes
     # ray-dependent shear of the watertight test: z along the dominant direction component
     ax, ay, az = abs(dx), abs(dy), abs(dz)
@@ -334,15 +419,12 @@ def closest_hit(ox, oy, oz, dx, dy, dz, tmax, skip, nodes, links, tris, order, s
     okx, oky, okz = _pick(kx, ox, oy, oz), _pick(ky, ox, oy, oz), _pick(kz, ox, oy, oz)
 
     best_t, best = tmax, -1
-    if _slab(ox, oy, oz, ix, iy, iz, fx, fy, fz, nodes, 0, best_t) == np.inf:
-        return best_t, best
     sp = 0
-    node = 0
+    ref, cnt = 0, 0  # the virtual root row
     while True:
-        c = links[node, ROW_COUNT]
-        if c > 0:
-            f = links[node, ROW_FIRST]
-            for tri in range(f, f + c):
+        if ref < 0:  # a leaf: triangles f .. f + cnt - 1
+            f = -ref - 1
+            for tri in range(f, f + cnt):
                 if tri == skip:
                     continue
                 a_z = tris[tri, kz] - okz
@@ -366,32 +448,32 @@ def closest_hit(ox, oy, oz, dx, dy, dz, tmax, skip, nodes, links, tris, order, s
                 if t > 0.0 and (t < best_t or (t == best_t and best >= 0 and order[tri] < order[best])):
                     best_t, best = t, tri
         else:
-            left = links[node, ROW_FIRST]
-            right = left + 1
-            if flat:
-                tl = _slab(ox, oy, oz, ix, iy, iz, fx, fy, fz, nodes, left, best_t)
-                tr = _slab(ox, oy, oz, ix, iy, iz, fx, fy, fz, nodes, right, best_t)
-            else:
-                tl = _slab_sorted(ox, oy, oz, ix, iy, iz, nx, ny, nz, nodes, left, best_t)
-                tr = _slab_sorted(ox, oy, oz, ix, iy, iz, nx, ny, nz, nodes, right, best_t)
+            tl = _child_box(ox, oy, oz, ix, iy, iz, fx, fy, fz, flat, nx, ny, nz, rows, ref, 0, best_t)
+            tr = _child_box(ox, oy, oz, ix, iy, iz, fx, fy, fz, flat, nx, ny, nz, rows, ref, 6, best_t)
+            lref, rref = links[ref, C_LEFT], links[ref, C_RIGHT]
+            lcnt, rcnt = links[ref, C_LEFT_COUNT], links[ref, C_RIGHT_COUNT]
             if tl < np.inf:
                 if tr < np.inf:  # visit the nearer child first, keep the other with its entry distance
                     if tr < tl:
-                        left, right = right, left
-                        tl, tr = tr, tl
-                    stack[sp] = right
+                        lref, rref, lcnt, rcnt, tl, tr = rref, lref, rcnt, lcnt, tr, tl
+                    stack[sp] = rref if rref >= 0 else -(np.int64(-rref - 1) * LEAF_CODE + rcnt) - 1
                     stack_t[sp] = tr
                     sp += 1
-                node = left
+                ref, cnt = lref, lcnt
                 continue
             if tr < np.inf:
-                node = right
+                ref, cnt = rref, rcnt
                 continue
-        # pop until a node that can still hold a nearer (or, for the tie rule, an equally near) hit
+        # pop until a child that can still hold a nearer (or, for the tie rule, an equally near) hit
         while True:
             if sp == 0:
                 return best_t, best
             sp -= 1
             if stack_t[sp] <= best_t:
-                node = stack[sp]
+                code = stack[sp]
+                if code >= 0:
+                    ref, cnt = code, 0
+                else:
+                    q = -code - 1
+                    ref, cnt = -(q // LEAF_CODE) - 1, q % LEAF_CODE
                 break

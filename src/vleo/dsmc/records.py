@@ -36,9 +36,9 @@ Gas = namedtuple("Gas", ["masses", "thermal_speeds"])
 Wall = namedtuple("Wall", ["model", "alpha_t", "g", "alpha_n", "sigma_t", "thermal_speeds"])
 WALL_MAXWELL, WALL_CLL = 0, 1
 
-# BVH in flat arrays (see bvh.Bvh): packed node rows (box, first, count: `bvh.pack_rows`) as float64 and the
-# same memory as int64, packed triangles, outward normals, the mesh face number of each triangle
-# (closest-hit ties), and the traversal stack size the tree needs
+# BVH in flat arrays (see bvh.Bvh): the traversal's child rows (both children's boxes as float32 and their
+# links: `bvh.pack_child_rows`) and the same memory as int32, packed triangles, outward normals, the mesh face
+# number of each triangle (closest-hit ties), and the traversal stack size the tree needs
 BvhArrays = namedtuple("BvhArrays", ["nodes", "links", "tris", "normal", "order", "stack_size"])
 
 # per batch (rows): force per species (B, S, 3), moment (B, 3), heat (B), integer statistics (B, N_STATS),
