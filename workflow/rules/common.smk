@@ -106,9 +106,8 @@ def _particles(wildcards):
 # Scheduling hints (Snakemake's `priority:`, higher first among the jobs ready to run; docs/speed.md). On a few
 # cores the run ends when its longest job does, so that job should start early (longest first): the rings'
 # nearly specular cases trace 20-60 s (multiple reflections in the bore, millions of particles for the error
-# target) against ~1 s for most cases. The designs and meshes come next (every other step waits for them; the
-# free-form optimisations, 2-12 s each, head a chain optimise -> mesh -> DSMC -> table that would otherwise end the
-# run), then the long single jobs that need only meshes (the panel databases, the decay study's panel models).
+# target) against ~1 s for most cases. The meshes come next (every other step waits for them), then the
+# long single jobs that need only meshes (the panel databases, the decay study's panel models).
 PRIORITY_LONGEST_DSMC, PRIORITY_MESH, PRIORITY_MESH_ONLY = 3, 2, 1
 
 

@@ -29,7 +29,6 @@ rule mesh_user:
         f"{RESULTS}/benchmarks/mesh/user-{{name}}.tsv"
     wildcard_constraints:
         name=r"[a-z0-9]+(-[a-z0-9]+)*",
-    priority: PRIORITY_MESH
     threads: 1
     resources:
         mem_mb=4000,

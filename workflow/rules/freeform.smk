@@ -18,7 +18,6 @@ rule optimise_freeform:
         f"{RESULTS}/benchmarks/freeform/freeform-{{ff}}.tsv"
     wildcard_constraints:
         ff=FREEFORM_FF,
-    priority: PRIORITY_MESH
     threads: 1
     resources:
         mem_mb=2000,
@@ -46,7 +45,6 @@ rule optimise_freeform_resolution:
         sym=r"axisymmetric|quad|mirror|none",
         np=r"\d+",
         na=r"\d+",
-    priority: PRIORITY_MESH
     threads: 1
     resources:
         mem_mb=2000,
@@ -72,7 +70,6 @@ rule mesh_freeform:
         f"{RESULTS}/benchmarks/mesh/freeform-{{ff}}.tsv"
     wildcard_constraints:
         ff=FREEFORM_FF,
-    priority: PRIORITY_MESH
     threads: 1
     resources:
         mem_mb=2000,
