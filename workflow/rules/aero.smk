@@ -15,7 +15,6 @@ rule aero_databases:
         f"{RESULTS}/logs/aero/databases.log",
     benchmark:
         f"{RESULTS}/benchmarks/aero/databases.tsv"
-    priority: PRIORITY_MESH_ONLY
     threads: 1
     resources:
         mem_mb=2000,

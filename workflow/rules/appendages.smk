@@ -18,7 +18,6 @@ rule mesh_appendage:
     wildcard_constraints:
         app=r"[a-z][a-z0-9]*(-[a-z0-9]+)*",
         cant=r"-?\d+",
-    priority: PRIORITY_MESH
     threads: 1
     params:
         spec=app_config,

@@ -103,20 +103,6 @@ def _particles(wildcards):
     return p["optimised"]
 
 
-# Scheduling hints (Snakemake's `priority:`, higher first among the jobs ready to run; docs/speed.md). On a few
-# cores the run ends when its longest job does, so that job should start early (longest first): the rings'
-# nearly specular cases trace 20-60 s (multiple reflections in the bore, millions of particles for the error
-# target) against ~1 s for most cases. The meshes come next (every other step waits for them), then the
-# long single jobs that need only meshes (the panel databases, the decay study's panel models).
-PRIORITY_LONGEST_DSMC, PRIORITY_MESH, PRIORITY_MESH_ONLY = 3, 2, 1
-
-
-def dsmc_priority(wildcards):
-    """`priority:` of a DSMC case: the rings at alpha_T <= 0.2 first (the study's longest jobs), others 0."""
-    slow = wildcards.body.startswith("ring") and float(wildcards.alpha) <= 0.2
-    return PRIORITY_LONGEST_DSMC if slow else 0
-
-
 def _user_entry(body):
     """The config entry of a user body id (`user-{name}` -> custom_bodies.{name}); None for the study's bodies."""
     return config["custom_bodies"].get(body[len("user-") :]) if body.startswith("user-") else None

@@ -31,7 +31,6 @@ rule decay_panels:
         f"{RESULTS}/logs/decay/panels.log",
     benchmark:
         f"{RESULTS}/benchmarks/decay/panels.tsv"
-    priority: PRIORITY_MESH_ONLY
     threads: 1
     params:
         cases=[(c.body, c.alpha_t, c.g) for c in DECAY_CASES],

@@ -21,7 +21,6 @@ rule dsmc:
         f"{RESULTS}/benchmarks/dsmc/{{body}}/at{{alpha}}_g{{g}}_aoa{{aoa}}.tsv"
     # one thread per job: on a grid, two single-threaded jobs overlap their start-up (same numbers at any
     # thread count; use --set-threads dsmc=N to speed up a single case)
-    priority: dsmc_priority
     threads: 1
     resources:
         mem_mb=2000,

@@ -27,7 +27,6 @@ rule mesh_optimised:
         f"{RESULTS}/logs/mesh/opt-{{shape}}-t{{tail}}-s{{design}}{{objective}}.log",
     benchmark:
         f"{RESULTS}/benchmarks/mesh/opt-{{shape}}-t{{tail}}-s{{design}}{{objective}}.tsv"
-    priority: PRIORITY_MESH
     threads: 1
     resources:
         mem_mb=2000,
@@ -53,7 +52,6 @@ rule mesh_reference:
         f"{RESULTS}/logs/mesh/reference.log",
     benchmark:
         f"{RESULTS}/benchmarks/mesh/reference.tsv"
-    priority: PRIORITY_MESH
     threads: 1
     params:
         mesh=MESH_PARAMS,
@@ -77,7 +75,6 @@ rule mesh_ring:
         f"{RESULTS}/benchmarks/mesh/ring{{ring}}.tsv"
     wildcard_constraints:
         ring=r"[123]",
-    priority: PRIORITY_MESH
     threads: 1
     params:
         mesh=MESH_PARAMS,
