@@ -113,7 +113,8 @@ def pack_child_rows(nodes: np.ndarray, first: np.ndarray, count: np.ndarray) -> 
 class Bvh:
     """Nodes: `nodes` (M, 6) boxes, lo xyz then hi xyz; `first`, `count`: a leaf holds triangles
     first..first+count-1 (in BVH order), an inner node (count = 0) has children first and first + 1;
-    `rows`/`links`: the same in the traversal's packed layout (`pack_rows`). Triangles in BVH order:
+    `rows`/`links`: the same as one float64 row per node (`pack_rows`; the traversal reads `child_rows`/
+    `child_links`, `pack_child_rows`). Triangles in BVH order:
     `tris` (T, 9) packed vertices v0, v1, v2, `normal` the outward unit normals, and `tri_index` maps them
     back to the mesh's face numbers. `levels`: depth of the tree (the root alone: 1)."""
 
@@ -327,33 +328,6 @@ def _axis(o, inv, flat, lo, hi, tn, tf):
 
 
 @njit(cache=True, inline="always")
-def _slab(ox, oy, oz, ix, iy, iz, fx, fy, fz, nodes, node, tmax):
-    """Entry distance of the ray into the box of row `node` of `nodes` (lo xyz, hi xyz first), or inf when
-    it misses within [0, tmax]. The exit distance is widened by a few ulps so that rounding never drops a
-    box the ray just touches."""
-    tn, tf = _axis(ox, ix, fx, nodes[node, 0], nodes[node, 3], 0.0, tmax)
-    tn, tf = _axis(oy, iy, fy, nodes[node, 1], nodes[node, 4], tn, tf)
-    tn, tf = _axis(oz, iz, fz, nodes[node, 2], nodes[node, 5], tn, tf)
-    if tn <= tf * (1.0 + 2.4e-15) + 1e-300:
-        return tn
-    return np.inf
-
-
-@njit(cache=True, inline="always")
-def _slab_sorted(ox, oy, oz, ix, iy, iz, nx, ny, nz, nodes, node, tmax):
-    """`_slab` for a ray with no zero direction component, the near plane of each axis chosen once per ray:
-    column nx (ny, nz) of a node row is the x (y, z) plane the ray enters by (lo when the component is
-    positive, hi when negative) and column (nx + 3) % 6 the one it leaves by. The products are `_axis`'s, so
-    entry and exit distances are the same numbers; only the per-box compare-and-swap is gone."""
-    tn = max(max(0.0, (nodes[node, nx] - ox) * ix), max((nodes[node, ny] - oy) * iy, (nodes[node, nz] - oz) * iz))
-    tf = min(min(tmax, (nodes[node, (nx + 3) % 6] - ox) * ix),
-             min((nodes[node, (ny + 3) % 6] - oy) * iy, (nodes[node, (nz + 3) % 6] - oz) * iz))
-    if tn <= tf * (1.0 + 2.4e-15) + 1e-300:
-        return tn
-    return np.inf
-
-
-@njit(cache=True, inline="always")
 def _safe_inv(x):
     if x == 0.0:
         return 0.0  # unused: the slab test treats this axis as parallel
@@ -369,8 +343,9 @@ def _pick(k, x, y, z):
 @njit(cache=True, inline="always")
 def _child_box(ox, oy, oz, ix, iy, iz, fx, fy, fz, flat, nx, ny, nz, rows, r, off, tmax):
     """Entry distance of the ray into the float32 box at columns off..off+5 of child row r (`pack_child_rows`),
-    or inf when it misses within [0, tmax]: `_slab_sorted` for a ray with no zero direction component,
-    `_axis`'s general test otherwise. The float32 corners are exact in float64, so the arithmetic is `_slab`'s."""
+    or inf when it misses within [0, tmax]. A ray with no zero direction component uses the entry planes
+    (nx, ny, nz: lo or hi column per axis) chosen once per ray, so no compare-and-swap per box; the products
+    are `_axis`'s, which a ray with a zero component takes. The float32 corners are exact in float64."""
     if flat:
         tn, tf = _axis(ox, ix, fx, np.float64(rows[r, off]), np.float64(rows[r, off + 3]), 0.0, tmax)
         tn, tf = _axis(oy, iy, fy, np.float64(rows[r, off + 1]), np.float64(rows[r, off + 4]), tn, tf)
