@@ -19,7 +19,19 @@ from vleo.dsmc.bvh import Bvh, build_bvh
 from vleo.dsmc.field import FieldSpec, FlowField
 from vleo.dsmc.injection import InjectionBox, allocate, face_fluxes
 from vleo.dsmc.mesh import as_dsmc_mesh, body_length, check_closed, is_convex, projected_area
-from vleo.dsmc.records import WALL_CLL, WALL_MAXWELL, FieldTally, Gas, Injection, ProfileTally, Tallies, Wall, Work
+from vleo.dsmc.records import (
+    NO_FIRST_FLIGHTS,
+    WALL_CLL,
+    WALL_MAXWELL,
+    FieldTally,
+    FirstFlights,
+    Gas,
+    Injection,
+    ProfileTally,
+    Tallies,
+    Wall,
+    Work,
+)
 from vleo.dsmc.tally import DragProfile, SurfaceTally, slice_areas
 from vleo.dsmc.trace import (
     N_FIELD,
@@ -33,6 +45,7 @@ from vleo.dsmc.trace import (
     ST_MAX_HITS,
     ST_MULTI,
     ST_RAYS,
+    first_flights,
     trace_chunk,
 )
 from vleo.errors import VleoInputError
@@ -44,6 +57,10 @@ from vleo.physics.surface import CllSurface, Surface, make_surface
 MAX_SLOTS = 16  # work slots (fixed, so results do not depend on the thread count)
 SLOT_TALLY_BYTES = 64 * 2**20
 N_CHUNKS = 16  # kernel calls per run (progress bar steps); fixed for the same reason
+# meshes from this many triangles cast the first rays in the order of their entry points (trace.first_flights):
+# their trees outgrow the core's cache, and rays cast one after another then share its nodes. Smaller trees
+# stay in cache, and the ordering would cost more than it saves. Same numbers either way.
+SORTED_FIRST_MIN_TRIANGLES = 65536
 DEFAULT_MAX_REFLECTIONS = 100_000
 
 
@@ -271,10 +288,17 @@ def _trace(work, inj, gas, wall, bvh, tallies, field, profile, threads, progress
     used_threads = numba.get_num_threads()
     edges = np.linspace(0, work.n_per_batch, min(N_CHUNKS, work.n_per_batch) + 1).astype(np.int64)
     bvh_rec = bvh.arrays()
+    sort_first = bvh.tris.shape[0] >= SORTED_FIRST_MIN_TRIANGLES
     t_trace = time.perf_counter()
     try:
         for j in range(len(edges) - 1):
-            trace_chunk(int(edges[j]), int(edges[j + 1]), work, inj, gas, wall, bvh_rec, tallies, field, profile)
+            p0, p1 = int(edges[j]), int(edges[j + 1])
+            if sort_first:
+                first = FirstFlights(*first_flights(p0, p1, work, inj, gas, bvh_rec))
+            else:
+                first = NO_FIRST_FLIGHTS
+            trace_chunk(p0, p1, work, inj, gas, wall, bvh_rec, tallies, field, profile, first)
+            del first  # before the next call's are made: one call's first flights in memory at a time
             if progress:
                 _progress(j + 1, len(edges) - 1, t_trace)
     finally:

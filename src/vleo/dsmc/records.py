@@ -41,6 +41,11 @@ WALL_MAXWELL, WALL_CLL = 0, 1
 # number of each triangle (closest-hit ties), and the traversal stack size the tree needs
 BvhArrays = namedtuple("BvhArrays", ["nodes", "links", "tris", "normal", "order", "stack_size"])
 
+# the first flights of one kernel call (trace.first_flights): per particle q = b * (p1 - p0) + (i - p0) of
+# the call its position and velocity (q, 6), its random stream after the injection, its first hit (t, triangle)
+FirstFlights = namedtuple("FirstFlights", ["pv", "state", "t", "tri"])
+NO_FIRST_FLIGHTS = FirstFlights(np.zeros((0, 6)), np.zeros(0, np.uint64), np.zeros(0), np.zeros(0, np.int64))
+
 # per batch (rows): force per species (B, S, 3), moment (B, 3), heat (B), integer statistics (B, N_STATS),
 # largest relative speed change (B); per work slot: triangle tallies (slots, T, N_TRI); the moment point; per
 # work slot and group the sum and the sum of squares of the particles' drag contributions and their wall hits

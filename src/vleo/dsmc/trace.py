@@ -4,7 +4,7 @@ Work is split into a fixed number of slots (independent of the thread count); sl
 s, s + S, s + 2S, ... and its own surface and field tallies, and within a batch particles run in index
 order. Every sum therefore happens in the same order for any number of threads.
 
-`trace_chunk(p0, p1, work, inj, gas, wall, bvh, tallies, field, profile)` takes its inputs as the
+`trace_chunk(p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, first)` takes its inputs as the
 records of `records.py`: what to trace (Work), the free-stream source (Injection), the species (Gas),
 the wall model (Wall: Maxwell or CLL), the mesh (BvhArrays), and the three tallies it adds into (Tallies: forces,
 moments, heat, statistics, per-triangle; FieldTally: flow-field grid; ProfileTally: drag along the body)."""
@@ -26,6 +26,9 @@ N_STATS = 8
 N_TRI = 5
 # field channels: number density (time-weighted), and time-weighted velocity components
 N_FIELD = 4
+# first flights (`first_flights`): rays cast per work item, and the most bins per face edge of the ray order
+CAST_BLOCK = 1024
+MAX_BIN_BITS = 8
 
 
 @njit(cache=True, inline="always")
@@ -152,11 +155,112 @@ def store_batch_stats(stats, b, n_hitp, n_multi, n_hits, n_cap, n_leak, n_exit, 
     stats[b, ST_MAX_HITS] = max(stats[b, ST_MAX_HITS], max_hits)
 
 
+@njit(cache=True, inline="always")
+def _face_bin(x, lo, hi, bins):
+    """Bin (0 .. bins - 1) of coordinate x on [lo, hi]."""
+    return min(max(int((x - lo) / (hi - lo) * bins), 0), bins - 1)
+
+
+@njit(cache=True, inline="always")
+def _morton(i, j, bits):
+    """Z-order key of bin (i, j): keys next to each other are bins next to each other on the face."""
+    k = 0
+    for bit in range(bits):
+        k |= ((i >> bit) & 1) << (2 * bit) | ((j >> bit) & 1) << (2 * bit + 1)
+    return k
+
+
+@njit(cache=True)
+def bin_bits(n):
+    """Bits per face edge of the ray order for n rays: about 8 rays per bin of a face, 1 to MAX_BIN_BITS."""
+    bits = 1
+    while bits < MAX_BIN_BITS and 4 ** (bits + 1) * 8 <= n:
+        bits += 1
+    return bits
+
+
+# error_model="numpy": as trace_chunk (speeds are never zero)
+@njit(cache=True, parallel=True, error_model="numpy")
+def first_flights(p0, p1, work, inj, gas, bvh):
+    """Inject particles p0..p1-1 of every batch and cast each one's first ray. Returns, per particle q =
+    b * (p1 - p0) + (i - p0): position and velocity (q, 6), its stream after the injection's draws, and its
+    first hit (t, triangle in BVH order or -1), for trace_chunk to go on from (records.FirstFlights).
+
+    The rays are cast in the order of their entry points: box face, then the Morton order of a grid of
+    2**bits x 2**bits bins over that face, so that rays cast one after another walk the same BVH nodes and
+    triangles (they stay in cache; the traversal's branches repeat). A ray's hit does not depend on when it
+    is cast, so every number is the one of casting in index order."""
+    n_b = p1 - p0
+    n = work.n_batches * n_b
+    bits = bin_bits(n)
+    bins = 1 << bits
+    per_face = bins * bins
+    pv = np.empty((n, 6))
+    st = np.empty(n, np.uint64)
+    key = np.empty(n, np.int64)
+    lo, hi = inj.box_lo, inj.box_hi
+    for b in prange(work.n_batches):
+        for grp in range(inj.grp_species.shape[0]):
+            lo_i = max(p0, inj.grp_offset[grp])
+            hi_i = min(p1, inj.grp_offset[grp + 1])
+            face = inj.grp_face[grp]
+            c = gas.thermal_speeds[inj.grp_species[grp]]
+            glo, ghi = inj.grp_lo[grp], inj.grp_hi[grp]
+            axis = face // 2
+            a1, a2 = (axis + 1) % 3, (axis + 2) % 3
+            for i in range(lo_i, hi_i):
+                q = b * n_b + i - p0
+                px, py, pz, vx, vy, vz, state = inject_in_cell(glo, ghi, inj.drift, face, c, inj.grp_q0[grp],
+                                                               inj.grp_q1[grp],
+                                                               stream_key(work.seed, b * work.n_per_batch + i))
+                pv[q, 0], pv[q, 1], pv[q, 2], pv[q, 3], pv[q, 4], pv[q, 5] = px, py, pz, vx, vy, vz
+                st[q] = state
+                u1 = px if a1 == 0 else (py if a1 == 1 else pz)
+                u2 = px if a2 == 0 else (py if a2 == 1 else pz)
+                key[q] = face * per_face + _morton(_face_bin(u1, lo[a1], hi[a1], bins),
+                                                   _face_bin(u2, lo[a2], hi[a2], bins), bits)
+    # counting sort of the particles by key (stable): perm lists them in the order their rays are cast
+    start = np.zeros(6 * per_face + 1, np.int64)
+    for q in range(n):
+        start[key[q] + 1] += 1
+    for k in range(1, start.shape[0]):
+        start[k] += start[k - 1]
+    perm = np.empty(n, np.int64)
+    for q in range(n):
+        perm[start[key[q]]] = q
+        start[key[q]] += 1
+    t_first = np.empty(n)
+    tri_first = np.empty(n, np.int64)
+    for blk in prange((n + CAST_BLOCK - 1) // CAST_BLOCK):
+        r0, r1 = blk * CAST_BLOCK, min(n, (blk + 1) * CAST_BLOCK)
+        # the block's rays gathered first: independent loads the core overlaps (read inside the cast loop,
+        # each would be a cache miss on the traversal's path)
+        rays = np.empty((r1 - r0, 6))
+        for r in range(r0, r1):
+            q = perm[r]
+            vx, vy, vz = pv[q, 3], pv[q, 4], pv[q, 5]
+            # the tracing loop's expressions, so the same direction in every bit
+            v2s = vx * vx + vy * vy + vz * vz
+            speed = np.sqrt(v2s)
+            rays[r - r0, 0], rays[r - r0, 1], rays[r - r0, 2] = pv[q, 0], pv[q, 1], pv[q, 2]
+            rays[r - r0, 3], rays[r - r0, 4], rays[r - r0, 5] = vx / speed, vy / speed, vz / speed
+        stack = np.empty(bvh.stack_size, np.int64)
+        stack_t = np.empty(bvh.stack_size)
+        for r in range(r0, r1):
+            k = r - r0
+            t_first[perm[r]], tri_first[perm[r]] = closest_hit(rays[k, 0], rays[k, 1], rays[k, 2], rays[k, 3],
+                                                               rays[k, 4], rays[k, 5], np.inf, -1, bvh.nodes,
+                                                               bvh.links, bvh.tris, bvh.order, stack, stack_t)
+    return pv, st, t_first, tri_first
+
+
 # error_model="numpy": no Python zero-division checks in the hot loop (speeds are never zero)
 @njit(cache=True, parallel=True, error_model="numpy")
-def trace_chunk(p0, p1, work, inj, gas, wall, bvh, tallies, field, profile):
-    """Trace particles p0..p1-1 of every batch (particle p of batch b has id b * n_per_batch + p);
-    the arguments are the records of records.py."""
+def trace_chunk(p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, first):
+    """Trace particles p0..p1-1 of every batch (particle p of batch b has id b * n_per_batch + p) on from
+    their first flights `first` (records.FirstFlights of `first_flights(p0, p1, ...)`), or, given
+    records.NO_FIRST_FLIGHTS, inject them and cast their first rays in index order here (the same numbers);
+    the other arguments are the records of records.py."""
     n_groups = inj.grp_species.shape[0]
     n_per_batch, n_batches, n_slots = work.n_per_batch, work.n_batches, work.n_slots
     ref_point = tallies.ref_point
@@ -167,6 +271,7 @@ def trace_chunk(p0, p1, work, inj, gas, wall, bvh, tallies, field, profile):
                                                        tallies.stats, tallies.speed_dev)
     s_tri, s_field, b_prof, s_grp = tallies.tri, field.grid, profile.drag, tallies.grp
     u0, u1, u2 = profile.flow_dir[0], profile.flow_dir[1], profile.flow_dir[2]
+    given_first = first.t.shape[0] > 0  # else (NO_FIRST_FLIGHTS) inject and cast the first rays here
     for s in prange(n_slots):
         stack = np.empty(bvh.stack_size, np.int64)
         stack_t = np.empty(bvh.stack_size)
@@ -195,9 +300,16 @@ def trace_chunk(p0, p1, work, inj, gas, wall, bvh, tallies, field, profile):
                 d_sum = d_sq = 0.0  # the group's per-particle drag contributions: sum and sum of squares
                 g_hits = 0
                 for i in range(lo_i, hi_i):
-                    state = stream_key(work.seed, b * n_per_batch + i)
-                    px, py, pz, vx, vy, vz, state = inject_in_cell(glo, ghi, inj.drift, face, c, inj.grp_q0[grp],
-                                                                   inj.grp_q1[grp], state)
+                    if given_first:  # injected, and its first ray cast, by first_flights
+                        q = b * (p1 - p0) + i - p0
+                        px, py, pz = first.pv[q, 0], first.pv[q, 1], first.pv[q, 2]
+                        vx, vy, vz = first.pv[q, 3], first.pv[q, 4], first.pv[q, 5]
+                        state = first.state[q]
+                    else:
+                        q = 0
+                        px, py, pz, vx, vy, vz, state = inject_in_cell(glo, ghi, inj.drift, face, c, inj.grp_q0[grp],
+                                                                       inj.grp_q1[grp],
+                                                                       stream_key(work.seed, b * n_per_batch + i))
                     skip = -1
                     hits = 0
                     pd = 0.0
@@ -205,7 +317,10 @@ def trace_chunk(p0, p1, work, inj, gas, wall, bvh, tallies, field, profile):
                         v2s = vx * vx + vy * vy + vz * vz
                         speed = np.sqrt(v2s)
                         dx, dy, dz = vx / speed, vy / speed, vz / speed
-                        if work.convex and hits > 0:
+                        if hits == 0 and given_first:
+                            t, tri = first.t[q], first.tri[q]
+                            n_rays += 1
+                        elif work.convex and hits > 0:
                             tri = -1  # leaving a convex body: no further hit is possible
                             t = np.inf
                         else:

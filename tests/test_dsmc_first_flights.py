@@ -1,0 +1,94 @@
+"""First flights cast in the order of their entry points (trace.first_flights) give the numbers of casting
+them in index order inside the tracing loop: same hits, same tallies, in every bit, for any thread count."""
+
+import numba
+import numpy as np
+import pytest
+import trimesh
+
+import vleo.dsmc.api as api
+from vleo.dsmc import FieldSpec, run_dsmc
+from vleo.dsmc.trace import MAX_BIN_BITS, _morton, bin_bits, first_flights, trace_chunk
+from vleo.physics.atmosphere import Atmosphere
+from vleo.physics.surface import Surface
+
+SORTED, IN_LOOP = 0, 10**9  # values of api.SORTED_FIRST_MIN_TRIANGLES that force either road
+
+
+def _ring():
+    ring = trimesh.creation.annulus(r_min=0.04, r_max=0.06, height=0.2, sections=32)
+    ring.apply_transform(trimesh.transformations.rotation_matrix(np.pi / 2, [0, 1, 0]))
+    return ring
+
+
+def _run(monkeypatch, road, mesh, surface, n, **kw):
+    monkeypatch.setattr(api, "SORTED_FIRST_MIN_TRIANGLES", road)
+    return run_dsmc(mesh, Atmosphere.paper_350km(), surface, n, **kw)
+
+
+def _assert_same(a, b):
+    da, db = a.to_dict(), b.to_dict()
+    for key in ("drag_N", "drag_stderr_N", "lift_N", "force_N", "moment_Nm", "heat_W", "hits",
+                "species_drag_N", "max_rel_speed_change"):
+        assert da[key] == db[key], key
+    assert np.array_equal(a.batch_drag_N, b.batch_drag_N)
+    assert np.array_equal(a.surface.force, b.surface.force)
+    assert np.array_equal(a.surface.hit_rate, b.surface.hit_rate)
+    assert np.array_equal(a.profile.drag_N, b.profile.drag_N)
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_sorted_first_flights_change_no_number_on_a_concave_body_with_a_field(monkeypatch, threads):
+    """Ring (multiple reflections, so the loop casts rays of its own after the first), angle of attack,
+    flow field on: the sorted first flights and the in-loop ones agree in every tally."""
+    if threads > numba.config.NUMBA_NUM_THREADS:
+        pytest.skip("needs two numba threads")
+    kw = dict(seed=5, aoa_deg=4.0, batches=8, threads=threads, field=FieldSpec(nx=12, ny=8, margin_m=0.05))
+    loop = _run(monkeypatch, IN_LOOP, _ring(), Surface(0.3, 0.2), 30_000, **kw)
+    srt = _run(monkeypatch, SORTED, _ring(), Surface(0.3, 0.2), 30_000, **kw)
+    _assert_same(loop, srt)
+    assert np.array_equal(loop.field.number_density, srt.field.number_density)
+    assert loop.hits["multiple_reflection_fraction"] > 0  # the loop's own casts were exercised
+
+
+def test_sorted_first_flights_change_no_number_with_strata_and_the_convex_shortcut(monkeypatch):
+    """Stratified injection (groups on face cells and speed bands, a pilot run) on a convex box."""
+    box = trimesh.creation.box([0.3, 0.1, 0.1])
+    kw = dict(seed=11, batches=16, threads=1, variance_reduction="wall,strata")
+    loop = _run(monkeypatch, IN_LOOP, box, Surface(0.9, 0.7), 40_000, **kw)
+    srt = _run(monkeypatch, SORTED, box, Surface(0.9, 0.7), 40_000, **kw)
+    assert loop.convex_shortcut
+    _assert_same(loop, srt)
+
+
+def test_one_thread_and_two_give_the_same_sorted_first_flights(monkeypatch):
+    if numba.config.NUMBA_NUM_THREADS < 2:
+        pytest.skip("needs two numba threads")
+    kw = dict(seed=3, aoa_deg=10.0, batches=8)
+    one = _run(monkeypatch, SORTED, _ring(), Surface(0.0, 0.0), 20_000, threads=1, **kw)
+    two = _run(monkeypatch, SORTED, _ring(), Surface(0.0, 0.0), 20_000, threads=2, **kw)
+    _assert_same(one, two)
+
+
+def test_both_roads_share_one_compiled_tracing_kernel(monkeypatch):
+    """The empty NO_FIRST_FLIGHTS record has the field types of first_flights' output: one signature."""
+    box = trimesh.creation.box([0.1, 0.1, 0.1])
+    _run(monkeypatch, IN_LOOP, box, Surface(1, 1), 2000, threads=1, batches=2)
+    _run(monkeypatch, SORTED, box, Surface(1, 1), 2000, threads=1, batches=2)
+    assert len(trace_chunk.signatures) == 1
+    assert len(first_flights.signatures) == 1
+
+
+def test_morton_keys_are_a_bijection_of_the_bins():
+    for bits in (1, 3, MAX_BIN_BITS):
+        keys = {_morton(i, j, bits) for i in range(1 << bits) for j in range(1 << bits)}
+        assert keys == set(range(4**bits))
+
+
+def test_bins_hold_about_eight_rays_each_and_never_exceed_the_cap():
+    assert bin_bits(1) == 1
+    for n in (100, 5_000, 62_500, 10**6, 10**9):
+        bits = bin_bits(n)
+        assert 1 <= bits <= MAX_BIN_BITS
+        if bits < MAX_BIN_BITS and bits > 1:
+            assert 8 * 4**bits <= n < 8 * 4 ** (bits + 1)
