@@ -225,12 +225,16 @@ def first_flights(p0, p1, work, inj, gas, bvh):
         start[key[q] + 1] += 1
     for k in range(1, start.shape[0]):
         start[k] += start[k - 1]
-    perm = np.empty(n, np.int64)
+    perm = np.empty(n, np.int64)  # particle cast r-th
+    pos = np.empty(n, np.int64)  # place of particle q in the cast order
     for q in range(n):
-        perm[start[key[q]]] = q
+        pos[q] = start[key[q]]
+        perm[pos[q]] = q
         start[key[q]] += 1
-    t_first = np.empty(n)
-    tri_first = np.empty(n, np.int64)
+    # hits stored in cast order, each block's by its own thread (written straight to particle order, two threads'
+    # scattered writes would share cache lines and pass them back and forth)
+    t_cast = np.empty(n)
+    tri_cast = np.empty(n, np.int64)
     for blk in prange((n + CAST_BLOCK - 1) // CAST_BLOCK):
         r0, r1 = blk * CAST_BLOCK, min(n, (blk + 1) * CAST_BLOCK)
         # the block's rays gathered first: independent loads the core overlaps (read inside the cast loop,
@@ -248,9 +252,15 @@ def first_flights(p0, p1, work, inj, gas, bvh):
         stack_t = np.empty(bvh.stack_size)
         for r in range(r0, r1):
             k = r - r0
-            t_first[perm[r]], tri_first[perm[r]] = closest_hit(rays[k, 0], rays[k, 1], rays[k, 2], rays[k, 3],
-                                                               rays[k, 4], rays[k, 5], np.inf, -1, bvh.nodes,
-                                                               bvh.links, bvh.tris, bvh.order, stack, stack_t)
+            t_cast[r], tri_cast[r] = closest_hit(rays[k, 0], rays[k, 1], rays[k, 2], rays[k, 3], rays[k, 4],
+                                                 rays[k, 5], np.inf, -1, bvh.nodes, bvh.links, bvh.tris, bvh.order,
+                                                 stack, stack_t)
+    t_first = np.empty(n)
+    tri_first = np.empty(n, np.int64)
+    for blk in prange((n + CAST_BLOCK - 1) // CAST_BLOCK):  # back to particle order, a block of q per thread
+        for q in range(blk * CAST_BLOCK, min(n, (blk + 1) * CAST_BLOCK)):
+            t_first[q] = t_cast[pos[q]]
+            tri_first[q] = tri_cast[pos[q]]
     return pv, st, t_first, tri_first
 
 
