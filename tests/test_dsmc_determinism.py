@@ -2,6 +2,7 @@
 
 import numpy as np
 import trimesh
+from dsmc_compare import assert_same_results  # tests/ is on sys.path (rootdir conftest)
 
 from vleo.dsmc import FieldSpec, run_dsmc
 from vleo.physics.atmosphere import Atmosphere
@@ -15,14 +16,7 @@ def test_same_seed_same_numbers_for_one_and_two_threads():
     atm, surface = Atmosphere.paper_350km(), Surface(0.8, 0.6)
     one = run_dsmc(ring, atm, surface, 40_000, threads=1, **kw)
     two = run_dsmc(ring, atm, surface, 40_000, threads=2, **kw)
-    d1, d2 = one.to_dict(), two.to_dict()
-    for key in ("drag_N", "drag_stderr_N", "lift_N", "force_N", "moment_Nm", "heat_W", "hits",
-                "species_drag_N", "max_rel_speed_change"):
-        assert d1[key] == d2[key], key
-    assert np.array_equal(one.batch_drag_N, two.batch_drag_N)
-    assert np.array_equal(one.surface.force, two.surface.force)
-    assert np.array_equal(one.profile.drag_N, two.profile.drag_N)
-    assert np.array_equal(one.field.number_density, two.field.number_density)
+    assert_same_results(one, two, field=True)
     other = run_dsmc(ring, atm, surface, 40_000, threads=1, **(kw | {"seed": 43}))
     assert other.drag_N != one.drag_N
 

@@ -5,6 +5,7 @@ import numba
 import numpy as np
 import pytest
 import trimesh
+from dsmc_compare import assert_same_results  # tests/ is on sys.path (rootdir conftest)
 
 import vleo.dsmc.api as api
 from vleo.dsmc import FieldSpec, run_dsmc
@@ -26,17 +27,6 @@ def _run(monkeypatch, road, mesh, surface, n, **kw):
     return run_dsmc(mesh, Atmosphere.paper_350km(), surface, n, **kw)
 
 
-def _assert_same(a, b):
-    da, db = a.to_dict(), b.to_dict()
-    for key in ("drag_N", "drag_stderr_N", "lift_N", "force_N", "moment_Nm", "heat_W", "hits",
-                "species_drag_N", "max_rel_speed_change"):
-        assert da[key] == db[key], key
-    assert np.array_equal(a.batch_drag_N, b.batch_drag_N)
-    assert np.array_equal(a.surface.force, b.surface.force)
-    assert np.array_equal(a.surface.hit_rate, b.surface.hit_rate)
-    assert np.array_equal(a.profile.drag_N, b.profile.drag_N)
-
-
 @pytest.mark.parametrize("threads", [1, 2])
 def test_sorted_first_flights_change_no_number_on_a_concave_body_with_a_field(monkeypatch, threads):
     """Ring (multiple reflections, so the loop casts rays of its own after the first), angle of attack,
@@ -46,8 +36,7 @@ def test_sorted_first_flights_change_no_number_on_a_concave_body_with_a_field(mo
     kw = dict(seed=5, aoa_deg=4.0, batches=8, threads=threads, field=FieldSpec(nx=12, ny=8, margin_m=0.05))
     loop = _run(monkeypatch, IN_LOOP, _ring(), Surface(0.3, 0.2), 30_000, **kw)
     srt = _run(monkeypatch, SORTED, _ring(), Surface(0.3, 0.2), 30_000, **kw)
-    _assert_same(loop, srt)
-    assert np.array_equal(loop.field.number_density, srt.field.number_density)
+    assert_same_results(loop, srt, field=True)
     assert loop.hits["multiple_reflection_fraction"] > 0  # the loop's own casts were exercised
 
 
@@ -58,7 +47,7 @@ def test_sorted_first_flights_change_no_number_with_strata_and_the_convex_shortc
     loop = _run(monkeypatch, IN_LOOP, box, Surface(0.9, 0.7), 40_000, **kw)
     srt = _run(monkeypatch, SORTED, box, Surface(0.9, 0.7), 40_000, **kw)
     assert loop.convex_shortcut
-    _assert_same(loop, srt)
+    assert_same_results(loop, srt)
 
 
 def test_one_thread_and_two_give_the_same_sorted_first_flights(monkeypatch):
@@ -67,7 +56,7 @@ def test_one_thread_and_two_give_the_same_sorted_first_flights(monkeypatch):
     kw = dict(seed=3, aoa_deg=10.0, batches=8)
     one = _run(monkeypatch, SORTED, _ring(), Surface(0.0, 0.0), 20_000, threads=1, **kw)
     two = _run(monkeypatch, SORTED, _ring(), Surface(0.0, 0.0), 20_000, threads=2, **kw)
-    _assert_same(one, two)
+    assert_same_results(one, two)
 
 
 def test_both_roads_share_one_compiled_tracing_kernel(monkeypatch):
