@@ -327,12 +327,12 @@ def trace_chunk(p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, firs
                         v2s = vx * vx + vy * vy + vz * vz
                         speed = np.sqrt(v2s)
                         dx, dy, dz = vx / speed, vy / speed, vz / speed
-                        if hits == 0 and given_first:
-                            t, tri = first.t[q], first.tri[q]
-                            n_rays += 1
-                        elif work.convex and hits > 0:
+                        if work.convex and hits > 0:
                             tri = -1  # leaving a convex body: no further hit is possible
                             t = np.inf
+                        elif given_first and hits == 0:  # cast by first_flights
+                            t, tri = first.t[q], first.tri[q]
+                            n_rays += 1
                         else:
                             t, tri = closest_hit(px, py, pz, dx, dy, dz, np.inf, skip,
                                                  bvh.nodes, bvh.links, bvh.tris, bvh.order, stack, stack_t)
