@@ -7,7 +7,9 @@ order. Every sum therefore happens in the same order for any number of threads.
 `trace_chunk(p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, first)` takes its inputs as the
 records of `records.py`: what to trace (Work), the free-stream source (Injection), the species (Gas),
 the wall model (Wall: Maxwell or CLL), the mesh (BvhArrays), and the three tallies it adds into (Tallies: forces,
-moments, heat, statistics, per-triangle; FieldTally: flow-field grid; ProfileTally: drag along the body)."""
+moments, heat, statistics, per-triangle; FieldTally: flow-field grid; ProfileTally: drag along the body), and
+the particles' first flights (FirstFlights: `first_flights` injects the call's particles and casts their first rays
+in the order of their entry points, on large meshes; NO_FIRST_FLIGHTS: the loop does both itself)."""
 
 import numpy as np
 from numba import njit, prange
