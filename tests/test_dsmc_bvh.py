@@ -190,24 +190,20 @@ def test_ties_go_to_the_smallest_face_number_whatever_the_tree():
         assert np.array_equal(t, first[0]) and np.array_equal(face, first[1])
 
 
-def test_packed_node_rows_hold_each_node_and_contain_its_subtree():
-    """The traversal's packed rows (`Bvh.rows`/`links`, one 64-byte line per node) carry every node's box
-    and links unchanged, and every box contains its children's boxes and its leaf triangles: a ray can
-    only reach a triangle through boxes that hold it."""
+def test_every_node_box_contains_its_subtree():
+    """Every node's box (`Bvh.nodes`, with `first`/`count`: the build's description of the tree, from which the
+    traversal's child rows are packed) contains its children's boxes and its leaf triangles: a ray can only
+    reach a triangle through boxes that hold it."""
     mesh = trimesh.creation.icosphere(subdivisions=3)
     bvh = build_bvh(mesh.vertices, mesh.faces)
-    rows, links = bvh.rows, bvh.links
-    assert rows.ctypes.data % 64 == 0 and rows.shape == (bvh.n_nodes, 8) and rows.flags.c_contiguous
-    assert np.shares_memory(rows, links)
-    assert np.array_equal(rows[:, :6], bvh.nodes)
-    assert np.array_equal(links[:, 6], bvh.first) and np.array_equal(links[:, 7], bvh.count)
+    nodes = bvh.nodes
     tri = bvh.tris.reshape(-1, 3, 3)
     for node in range(bvh.n_nodes):
-        lo, hi, f, c = rows[node, :3], rows[node, 3:6], links[node, 6], links[node, 7]
+        lo, hi, f, c = nodes[node, :3], nodes[node, 3:6], bvh.first[node], bvh.count[node]
         if c > 0:
             inside = tri[f:f + c]
         else:
-            inside = np.concatenate([rows[f:f + 2, :3], rows[f:f + 2, 3:6]])[:, None, :]
+            inside = np.concatenate([nodes[f:f + 2, :3], nodes[f:f + 2, 3:6]])[:, None, :]
         assert (inside >= lo).all() and (inside <= hi).all(), node
 
 

@@ -23,32 +23,6 @@ _NBINS = 16  # SAH bins per axis
 STACK_SIZE = 64
 
 
-# columns of a packed node row (`Bvh.rows`, float64; `Bvh.links` is the same memory read as int64): the box
-# (lo xyz, hi xyz), then first and count as int64 bits
-ROW_FIRST, ROW_COUNT = 6, 7
-ROW_WIDTH = 8  # 64 bytes: one cache line per node
-
-
-def _aligned_rows(n_rows: int) -> np.ndarray:
-    """Zeroed (n_rows, ROW_WIDTH) float64 array starting on a 64-byte boundary, so that every row is one
-    cache line (and a node's two children, adjacent rows, two neighbouring lines)."""
-    raw = np.zeros(n_rows * ROW_WIDTH * 8 + 64, np.uint8)
-    off = (-raw.ctypes.data) % 64
-    return raw[off:off + n_rows * ROW_WIDTH * 8].view(np.float64).reshape(n_rows, ROW_WIDTH)
-
-
-def pack_rows(nodes: np.ndarray, first: np.ndarray, count: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The traversal's node layout: one 64-byte row per node holding its box and its first/count, so a
-    visit touches one cache line instead of three (box row, first, count in separate arrays) and the
-    child's links arrive with its box. Returns (rows float64 (M, 8), links: the same buffer as int64)."""
-    rows = _aligned_rows(len(first))
-    rows[:, :6] = nodes
-    links = rows.view(np.int64)
-    links[:, ROW_FIRST] = first
-    links[:, ROW_COUNT] = count
-    return rows, links
-
-
 # The traversal's layout (`pack_child_rows`): one 64-byte row per inner node holding both children's boxes in
 # float32, rounded outwards, and their links as int32: columns 0-5 the left child's box (lo xyz, hi xyz), 6-11
 # the right one's, then (read as int32) 12/13 the left/right child's row (>= 0) or, for a leaf, -(first + 1),
@@ -113,8 +87,7 @@ def pack_child_rows(nodes: np.ndarray, first: np.ndarray, count: np.ndarray) -> 
 class Bvh:
     """Nodes: `nodes` (M, 6) boxes, lo xyz then hi xyz; `first`, `count`: a leaf holds triangles
     first..first+count-1 (in BVH order), an inner node (count = 0) has children first and first + 1;
-    `rows`/`links`: the same as one float64 row per node (`pack_rows`; the traversal reads `child_rows`/
-    `child_links`, `pack_child_rows`). Triangles in BVH order:
+    the traversal reads the same tree as `child_rows`/`child_links` (`pack_child_rows`). Triangles in BVH order:
     `tris` (T, 9) packed vertices v0, v1, v2, `normal` the outward unit normals, and `tri_index` maps them
     back to the mesh's face numbers. `levels`: depth of the tree (the root alone: 1)."""
 
@@ -125,14 +98,10 @@ class Bvh:
     nodes: np.ndarray
     tris: np.ndarray
     levels: int
-    rows: np.ndarray = None
-    links: np.ndarray = None
     child_rows: np.ndarray = None
     child_links: np.ndarray = None
 
     def __post_init__(self):
-        if self.rows is None:
-            self.rows, self.links = pack_rows(self.nodes, self.first, self.count)
         if self.child_rows is None:
             self.child_rows, self.child_links = pack_child_rows(self.nodes, self.first, self.count)
 
