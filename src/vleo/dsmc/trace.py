@@ -158,6 +158,15 @@ def store_batch_stats(stats, b, n_hitp, n_multi, n_hits, n_cap, n_leak, n_exit, 
 
 
 @njit(cache=True, inline="always")
+def flight_direction(vx, vy, vz):
+    """|v|^2, |v| and the unit direction of a flight with velocity v: one home for first_flights and the
+    tracing loop, whose rays must agree in every bit."""
+    v2s = vx * vx + vy * vy + vz * vz
+    speed = np.sqrt(v2s)
+    return v2s, speed, vx / speed, vy / speed, vz / speed
+
+
+@njit(cache=True, inline="always")
 def _face_bin(x, lo, hi, bins):
     """Bin (0 .. bins - 1) of coordinate x on [lo, hi]."""
     return min(max(int((x - lo) / (hi - lo) * bins), 0), bins - 1)
@@ -244,12 +253,9 @@ def first_flights(p0, p1, work, inj, gas, bvh):
         rays = np.empty((r1 - r0, 6))
         for r in range(r0, r1):
             q = perm[r]
-            vx, vy, vz = pv[q, 3], pv[q, 4], pv[q, 5]
-            # the tracing loop's expressions, so the same direction in every bit
-            v2s = vx * vx + vy * vy + vz * vz
-            speed = np.sqrt(v2s)
+            _, _, dx, dy, dz = flight_direction(pv[q, 3], pv[q, 4], pv[q, 5])
             rays[r - r0, 0], rays[r - r0, 1], rays[r - r0, 2] = pv[q, 0], pv[q, 1], pv[q, 2]
-            rays[r - r0, 3], rays[r - r0, 4], rays[r - r0, 5] = vx / speed, vy / speed, vz / speed
+            rays[r - r0, 3], rays[r - r0, 4], rays[r - r0, 5] = dx, dy, dz
         stack = np.empty(bvh.stack_size, np.int64)
         stack_t = np.empty(bvh.stack_size)
         for r in range(r0, r1):
@@ -326,9 +332,7 @@ def trace_chunk(p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, firs
                     hits = 0
                     pd = 0.0
                     while True:
-                        v2s = vx * vx + vy * vy + vz * vz
-                        speed = np.sqrt(v2s)
-                        dx, dy, dz = vx / speed, vy / speed, vz / speed
+                        v2s, speed, dx, dy, dz = flight_direction(vx, vy, vz)
                         if work.convex and hits > 0:
                             tri = -1  # leaving a convex body: no further hit is possible
                             t = np.inf
