@@ -279,7 +279,8 @@ def decay(drag: DragModel, mass_kg: float, start_km: float = 350.0, scenario="mo
     while hit is None and t < t_max:
         # the block holding t (+1 s so that a block boundary starts the next block)
         scen.check_epochs(start + np.timedelta64(int(t), "s"), start + np.timedelta64(int(t), "s"))
-        blk = msis.block(start, t + 1.0, (a - R_EARTH) / 1e3, reentry_km, scen, inclination_deg, grid)
+        # every block of the flight spans [re-entry, start]: the same block whatever flew before (msis.block)
+        blk = msis.block(start, t + 1.0, start_km, reentry_km, scen, inclination_deg, grid)
         t_nodes = blk.t0_s + blk.dt_s * np.arange(blk.rho.shape[0])
         h_nodes = blk.h0_km + blk.dh_km * np.arange(blk.rho.shape[1])
         a_nodes = R_EARTH + h_nodes * 1e3

@@ -1,8 +1,10 @@
 """Orbit-averaged NRLMSISE-00 (pymsis, version 0) on an altitude x epoch grid, one vectorised call per block.
 
 A block covers BLOCK_DAYS of epochs (nodes every EPOCH_STEP_DAYS, aligned to 2000-01-01 UTC so that blocks are
-shared between start dates) and the altitude nodes (every dh_km) from the re-entry altitude up to the current
-one. Blocks are cached in-process: every body of a study, under the same scenario and inclination, reuses them.
+shared between start dates) and the altitude nodes (every dh_km) from the re-entry altitude up to the start
+altitude. Blocks are cached in-process per altitude range: every body of a study flown under the same scenario
+and inclination from the same start reuses them, and a block is never refitted over a wider range, so a body's
+decay does not depend on the bodies flown before it (tests/orbit/test_decay_order.py).
 """
 
 from __future__ import annotations
@@ -167,7 +169,10 @@ def orbit_mean(epochs, alts_km, scen: SolarScenario, inclination_deg: float, sam
 
 def block(start: np.datetime64, t_s: float, h_top_km: float, h_floor_km: float, scen: SolarScenario,
           inclination_deg: float, grid: MsisGrid = DEFAULT_GRID) -> AtmosphereBlock:
-    """The cached block containing epoch start + t_s, with altitude nodes covering [h_floor, h_top]."""
+    """The cached block containing epoch start + t_s, with altitude nodes covering [h_floor, h_top]. The MSIS
+    nodes and their spline depend only on that range (a cubic spline is global: refitting it over a wider
+    range moves every value a little), so callers pass a fixed range, the decay its start and re-entry
+    altitudes, rather than the altitude of the moment."""
     dh = grid.dh_km
     epoch = start + np.timedelta64(int(np.floor(t_s)), "s")
     k = int(np.floor((epoch - EPOCH_ORIGIN).astype(float) / (BLOCK_DAYS * 86400.0)))
@@ -175,11 +180,9 @@ def block(start: np.datetime64, t_s: float, h_top_km: float, h_floor_km: float, 
     step = grid.msis_dh_km
     m0 = int(np.floor(h_floor_km / step + 1e-9)) - 1
     m1 = int(np.ceil(h_top_km / step - 1e-9)) + 2
-    key = (scen.key(), float(inclination_deg), grid, k)
-    cached = _CACHE.get(key)
-    if cached is None or cached[0] > m0 or cached[1] < m1:
-        if cached is not None:  # extend to the union so that later requests are covered
-            m0, m1 = min(m0, cached[0]), max(m1, cached[1])
+    key = (scen.key(), float(inclination_deg), grid, k, m0, m1)
+    blk = _CACHE.get(key)
+    if blk is None:
         n_e = int(round(BLOCK_DAYS / grid.epoch_step_days)) + 1
         b0 = EPOCH_ORIGIN + np.timedelta64(k * BLOCK_DAYS * 86400, "s")
         epochs = b0 + (np.arange(n_e) * grid.epoch_step_days * 86400).astype("timedelta64[s]")
@@ -193,9 +196,7 @@ def block(start: np.datetime64, t_s: float, h_top_km: float, h_floor_km: float, 
                               i0 * dh, dh, np.exp(spline(np.log(rho))),
                               np.exp(spline(np.log(np.maximum(n, 1e-30)))) * (n.min(axis=1, keepdims=True) > 0),
                               spline(temp), f107, f107a, ap)
-        cached = (m0, m1, blk)
-        _CACHE[key] = cached
-    _, _, blk = cached
+        _CACHE[key] = blk
     j0 = max(0, int(np.floor((h_floor_km - blk.h0_km) / dh + 1e-9)) - 1)
     j1 = min(blk.rho.shape[1], int(np.ceil((h_top_km - blk.h0_km) / dh - 1e-9)) + 2)
     return blk.sliced(j0, j1).shifted(float((start - EPOCH_ORIGIN).astype(float)))
