@@ -6,6 +6,7 @@ _allocate_tallies (per-batch and per-slot arrays) -> _trace (the kernel, in fixe
 
 from __future__ import annotations
 
+import functools
 import sys
 import time
 from dataclasses import dataclass
@@ -13,6 +14,7 @@ from dataclasses import field as dc_field
 
 import numba
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from vleo.dsmc import variance as vr_mod
 from vleo.dsmc.bvh import Bvh, build_bvh
@@ -453,6 +455,23 @@ def _resolve_surface(surface, wall_model, alpha_n, sigma_t):
     return make_surface("cll", alpha_n=alpha_n, sigma_t=sigma_t, wall_temperature_K=tw)
 
 
+def _blas_on_one_thread(run):
+    """Run with BLAS on one thread (threadpoolctl). The run's setup makes a few large numpy products (mesh
+    vertices and normals against the flow direction); OpenBLAS then keeps its worker threads spinning for
+    ~0.1 s, and on a two-core machine they took a core from the numba kernel's two threads: on the 82k-triangle
+    sphere (1e6 particles) the first two kernel calls ran at one-thread speed and the trace took 0.49-0.53 s
+    instead of 0.43-0.45 s (docs/speed.md, seventh round). One BLAS thread also makes those products' sums
+    independent of the machine's core count."""
+
+    @functools.wraps(run)
+    def wrapped(*args, **kwargs):
+        with threadpool_limits(limits=1, user_api="blas"):
+            return run(*args, **kwargs)
+
+    return wrapped
+
+
+@_blas_on_one_thread
 def run_dsmc(mesh, atm: Atmosphere, surface: Surface | CllSurface | None, n_particles: int, seed: int = 0,
              aoa_deg: float = 0.0,
              a_ref_m2: float | None = None, threads: int | None = None, batches: int = 32,

@@ -12,6 +12,7 @@ import numba
 import numpy as np
 import trimesh
 from numba import njit, prange
+from threadpoolctl import threadpool_limits
 
 from vleo.dsmc._cache import apply_cache_policy
 from vleo.dsmc.api import run_dsmc
@@ -80,6 +81,14 @@ def injection_rays(mesh, atm: Atmosphere, n: int, seed: int = 0, aoa_deg: float 
 
 def bench_mesh(name, mesh, n_particles: int, threads: int, surface: Surface, repeats: int = 3,
                convex_shortcut: bool = True) -> dict:
+    # BLAS on one thread throughout: OpenBLAS's workers spin for ~0.1 s after each large numpy product (the
+    # ray setup, trimesh's ray queries), and that spinning is counted in the process CPU of whatever is
+    # timed next, the DSMC or Embree (docs/speed.md, seventh round)
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _bench_mesh(name, mesh, n_particles, threads, surface, repeats, convex_shortcut)
+
+
+def _bench_mesh(name, mesh, n_particles, threads, surface, repeats, convex_shortcut) -> dict:
     atm = Atmosphere.paper_350km()
     bvh = build_bvh(mesh.vertices, mesh.faces)
     run_dsmc(mesh, atm, surface, 10_000, seed=0, threads=threads, bvh=bvh)  # warm-up (loads/compiles kernels)
