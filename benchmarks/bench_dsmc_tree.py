@@ -14,7 +14,12 @@ the last ones)."""
 from __future__ import annotations
 
 import argparse
+import os
 import time
+
+# before numpy loads: OpenBLAS's spinning workers would be counted in the CPU seconds timed here, Embree's too
+# (docs/speed.md, seventh round)
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 
 def main(argv=None):
