@@ -25,3 +25,17 @@ def test_atmosphere_json(tmp_path, capsys):
 def test_console_script_runs():
     res = subprocess.run([sys.executable, "-m", "vleo.cli", "--version"], capture_output=True, text=True)
     assert res.returncode == 0 and "vleo" in res.stdout
+
+
+def test_the_command_line_runs_blas_on_one_thread_unless_told_otherwise():
+    """vleo's commands parallelise with numba threads; OpenBLAS's spinning workers would take cores from them."""
+    import os
+
+    probe = ("import vleo.cli, numpy, threadpoolctl; print(sorted({d['num_threads'] for d in threadpoolctl.threadpool_info()"
+             " if d['user_api'] == 'blas'}))")
+    env = {k: v for k, v in os.environ.items() if k != "OPENBLAS_NUM_THREADS"}
+    res = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, env=env)
+    assert res.returncode == 0 and res.stdout.strip() == "[1]", res.stderr
+    res = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                         env=env | {"OPENBLAS_NUM_THREADS": "2"})
+    assert res.stdout.strip() == "[2]", res.stderr
