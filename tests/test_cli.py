@@ -31,11 +31,16 @@ def test_the_command_line_runs_blas_on_one_thread_unless_told_otherwise():
     """vleo's commands parallelise with numba threads; OpenBLAS's spinning workers would take cores from them."""
     import os
 
-    probe = ("import vleo.cli, numpy, threadpoolctl; print(sorted({d['num_threads'] for d in threadpoolctl.threadpool_info()"
+    count = ("import numpy, threadpoolctl; print(sorted({d['num_threads'] for d in threadpoolctl.threadpool_info()"
              " if d['user_api'] == 'blas'}))")
     env = {k: v for k, v in os.environ.items() if k != "OPENBLAS_NUM_THREADS"}
-    res = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, env=env)
-    assert res.returncode == 0 and res.stdout.strip() == "[1]", res.stderr
-    res = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
-                         env=env | {"OPENBLAS_NUM_THREADS": "2"})
-    assert res.stdout.strip() == "[2]", res.stderr
+
+    def blas_threads(code, extra=None):
+        res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env | (extra or {}))
+        assert res.returncode == 0, res.stderr
+        return res.stdout.strip()
+
+    assert blas_threads("import vleo.cli; " + count) == "[1]"
+    # a user's own setting is kept: the same count as numpy alone gets with it (OpenBLAS caps it at the cores)
+    user = {"OPENBLAS_NUM_THREADS": "2"}
+    assert blas_threads("import vleo.cli; " + count, user) == blas_threads(count, user)
