@@ -455,7 +455,7 @@ def _resolve_surface(surface, wall_model, alpha_n, sigma_t):
     return make_surface("cll", alpha_n=alpha_n, sigma_t=sigma_t, wall_temperature_K=tw)
 
 
-def _blas_on_one_thread(run):
+def blas_on_one_thread(run):
     """Run with BLAS on one thread (threadpoolctl). The run's setup makes a few large numpy products (mesh
     vertices and normals against the flow direction); OpenBLAS then keeps its worker threads spinning for
     ~0.1 s, and on a two-core machine they took a core from the numba kernel's two threads: on the 82k-triangle
@@ -471,7 +471,7 @@ def _blas_on_one_thread(run):
     return wrapped
 
 
-@_blas_on_one_thread
+@blas_on_one_thread
 def run_dsmc(mesh, atm: Atmosphere, surface: Surface | CllSurface | None, n_particles: int, seed: int = 0,
              aoa_deg: float = 0.0,
              a_ref_m2: float | None = None, threads: int | None = None, batches: int = 32,

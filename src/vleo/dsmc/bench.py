@@ -12,10 +12,9 @@ import numba
 import numpy as np
 import trimesh
 from numba import njit, prange
-from threadpoolctl import threadpool_limits
 
 from vleo.dsmc._cache import apply_cache_policy
-from vleo.dsmc.api import run_dsmc
+from vleo.dsmc.api import blas_on_one_thread, run_dsmc
 from vleo.dsmc.bvh import build_bvh, closest_hit
 from vleo.dsmc.injection import InjectionBox, allocate, face_fluxes, inject_particle
 from vleo.dsmc.records import Injection
@@ -79,16 +78,12 @@ def injection_rays(mesh, atm: Atmosphere, n: int, seed: int = 0, aoa_deg: float 
     return _injection_rays(n, np.uint64(seed), inj, np.asarray(atm.thermal_speeds, float))
 
 
+# BLAS on one thread throughout, not only inside run_dsmc: OpenBLAS's workers spin for ~0.1 s after each large
+# numpy product (the ray setup, trimesh's ray queries), and that spinning is counted in the process CPU of
+# whatever is timed next, the DSMC or Embree (docs/speed.md, seventh round)
+@blas_on_one_thread
 def bench_mesh(name, mesh, n_particles: int, threads: int, surface: Surface, repeats: int = 3,
                convex_shortcut: bool = True) -> dict:
-    # BLAS on one thread throughout: OpenBLAS's workers spin for ~0.1 s after each large numpy product (the
-    # ray setup, trimesh's ray queries), and that spinning is counted in the process CPU of whatever is
-    # timed next, the DSMC or Embree (docs/speed.md, seventh round)
-    with threadpool_limits(limits=1, user_api="blas"):
-        return _bench_mesh(name, mesh, n_particles, threads, surface, repeats, convex_shortcut)
-
-
-def _bench_mesh(name, mesh, n_particles, threads, surface, repeats, convex_shortcut) -> dict:
     atm = Atmosphere.paper_350km()
     bvh = build_bvh(mesh.vertices, mesh.faces)
     run_dsmc(mesh, atm, surface, 10_000, seed=0, threads=threads, bvh=bvh)  # warm-up (loads/compiles kernels)
