@@ -22,7 +22,7 @@ def _cast(o, d, skip, nodes, links, tris, order, stack_size):
 
 
 def cast(bvh, o, d, skip=-1):
-    return _cast(o, d, skip, bvh.child_rows, bvh.child_links, bvh.tris, bvh.tri_index, bvh.stack_size)
+    return _cast(o, d, skip, bvh.wide_rows, bvh.wide_codes, bvh.tris, bvh.tri_index, bvh.stack_size)
 
 
 def brute_force(mesh, o, d):
@@ -114,7 +114,8 @@ def test_deep_tree_builds_and_traverses():
     v = np.concatenate([np.stack([x, zero, zero], 1), np.stack([x, one, zero], 1), np.stack([x, zero, one], 1)])
     f = np.stack([np.arange(n), n + np.arange(n), 2 * n + np.arange(n)], 1)
     bvh = build_bvh(v, f)
-    assert bvh.depth() > 128 and bvh.stack_size == bvh.depth() + 1  # + 1: the traversal's virtual root
+    # the wide tree takes about three binary levels of this chain per row; the stack three entries per wide level
+    assert bvh.depth() > 128 and bvh.wide_levels > 64 and bvh.stack_size == 3 * bvh.wide_levels + 1
     assert sorted(bvh.tri_index) == list(range(n))
     # rays along -x from beyond the last triangle: the nearest hit is the outermost triangle
     o = np.array([[2.0 * x[-1], 0.2, 0.2], [0.5 * x[-1], 0.3, 0.1]])
@@ -181,7 +182,7 @@ def test_ties_go_to_the_smallest_face_number_whatever_the_tree():
     for bvh in _trees(mesh):
         t, tri = cast(bvh, o, d)
         face = _faces(bvh, tri)
-        t_rev, tri_rev = _cast(o, d, -1, bvh.child_rows, bvh.child_links, bvh.tris, -bvh.tri_index, bvh.stack_size)
+        t_rev, tri_rev = _cast(o, d, -1, bvh.wide_rows, bvh.wide_codes, bvh.tris, -bvh.tri_index, bvh.stack_size)
         face_rev = _faces(bvh, tri_rev)
         assert (face >= 0).all() and np.array_equal(t, t_rev)
         assert (face <= face_rev).all() and (face < face_rev).sum() >= len(pts) // 2
@@ -207,35 +208,64 @@ def test_every_node_box_contains_its_subtree():
         assert (inside >= lo).all() and (inside <= hi).all(), node
 
 
-def test_child_rows_hold_each_childs_box_rounded_outwards_and_its_links():
-    """The traversal's float32 child rows (`pack_child_rows`): each inner node's row holds both children's
-    boxes, never smaller than the float64 ones (a ray that reaches a triangle always opens its boxes), within
-    one float32 step of them, and links that lead to the same child (a row) or leaf (first, count); row 0's left
-    child is the root and its right child an empty box no ray enters."""
-    from vleo.dsmc.bvh import C_LEFT, C_LEFT_COUNT, pack_child_rows
+def test_wide_rows_hold_each_childs_box_rounded_outwards_and_its_code():
+    """The traversal's 4-wide float32 rows (`pack_wide_rows`): each row holds up to four children's boxes as
+    planes, never smaller than the float64 ones (a ray that reaches a triangle always opens its boxes), within one
+    float32 step of them, and codes that lead to the same child (a row) or leaf (first, count); every binary node
+    but the root is some row's child exactly once, every inner one has its row, unused children are empty boxes,
+    and a row of a binary node holds its subtree's nodes only (its children's boxes inside its own)."""
+    from vleo.dsmc.bvh import CODES, LEAF_CODE, PLANES_HI, ROW_WIDTH, _collapse, pack_wide_rows
 
     mesh = trimesh.creation.icosphere(subdivisions=3, radius=0.37).apply_translation([0.3, -0.1, 2.0])
     bvh = build_bvh(mesh.vertices, mesh.faces)
-    rows, ints = pack_child_rows(bvh.nodes, bvh.first, bvh.count)
-    assert rows.ctypes.data % 64 == 0 and rows.shape[1] == 16 and ints.base is not None
+    rows, codes, levels = pack_wide_rows(bvh.nodes, bvh.first, bvh.count)
+    assert rows.ctypes.data % 128 == 0 and rows.shape[1] == ROW_WIDTH and codes.base is not None
     inner = np.nonzero(bvh.count == 0)[0]
-    assert rows.shape[0] == len(inner) + 1
-    row_node = np.concatenate([[-1], inner])  # the node each row describes (-1: the virtual root)
-    seen = 0
+    lo, hi = bvh.nodes[:, :3], bvh.nodes[:, 3:]
+    ext = hi - lo
+    kids, row_node, levels2 = _collapse(bvh.first, bvh.count, 2 * (ext[:, 0] * ext[:, 1] + ext[:, 1] * ext[:, 2]
+                                                                   + ext[:, 2] * ext[:, 0]))
+    assert levels2 == levels and row_node[0] == 0
+    # a wide level spans about two binary ones
+    assert levels <= (bvh.depth() + 1) // 2 + 2
+    row_of = {int(n): r for r, n in enumerate(row_node)}
+    held = kids[kids >= 0]
+    # one row for the root and for every inner binary node that a row holds as a child (the others are collapsed)
+    assert sorted(row_of) == sorted([0] + [int(n) for n in held if bvh.count[n] == 0])
+    seen = []
     for r in range(rows.shape[0]):
-        kids = [0, None] if r == 0 else [bvh.first[row_node[r]], bvh.first[row_node[r]] + 1]
-        for side, node in enumerate(kids):
-            box = rows[r, 6 * side:6 * side + 6].astype(np.float64)
-            if node is None:
-                assert (box[:3] > box[3:]).all()  # empty
+        for j in range(4):
+            box = np.array([rows[r, 4 * a + j] for a in range(3)] + [rows[r, PLANES_HI + 4 * a + j] for a in range(3)],
+                           np.float64)
+            node = kids[r, j]
+            if node < 0:
+                assert (box[:3] == np.inf).all() and (box[3:] == -np.inf).all()  # empty
                 continue
-            lo, hi = bvh.nodes[node, :3], bvh.nodes[node, 3:]
-            assert (box[:3] <= lo).all() and (box[3:] >= hi).all()
-            assert np.allclose(box[:3], lo, rtol=2.4e-7, atol=0) and np.allclose(box[3:], hi, rtol=2.4e-7, atol=0)
-            ref, cnt = ints[r, C_LEFT + side], ints[r, C_LEFT_COUNT + side]
+            seen.append(node)
+            assert (box[:3] <= lo[node]).all() and (box[3:] >= hi[node]).all()
+            assert np.allclose(box[:3], lo[node], rtol=2.4e-7, atol=0)
+            assert np.allclose(box[3:], hi[node], rtol=2.4e-7, atol=0)
+            # inside the row's own binary node
+            assert (lo[node] >= lo[row_node[r]]).all() and (hi[node] <= hi[row_node[r]]).all()
+            code = codes[r, CODES + j]
             if bvh.count[node] > 0:
-                assert ref == -bvh.first[node] - 1 and cnt == bvh.count[node]
+                q = -code - 1
+                assert code < 0 and q // LEAF_CODE == bvh.first[node] and q % LEAF_CODE == bvh.count[node]
             else:
-                assert row_node[ref] == node and cnt == 0
-            seen += 1
-    assert seen == bvh.n_nodes
+                assert code == row_of[node]
+    # every binary node but the root is the child of exactly one row, or was collapsed into one (a collapsed node's
+    # children are in the same row): the rows hold the whole tree, each leaf once
+    collapsed = set(int(n) for n in inner) - set(row_of) - {0}
+    assert sorted(seen + sorted(collapsed)) == list(range(1, bvh.n_nodes))
+    assert all(bvh.first[n] in seen or bvh.first[n] in collapsed for n in collapsed)
+
+
+def test_leaf_root_is_the_only_child_of_row_zero():
+    """A mesh small enough for a single leaf: row 0 holds it as its one child, and rays still find their hits."""
+    mesh = trimesh.creation.box()
+    bvh = build_bvh(mesh.vertices, mesh.faces, leaf_size=12)
+    assert bvh.n_nodes == 1 and bvh.wide_rows.shape[0] == 1
+    o = np.array([[-2.0, 0.1, 0.2], [0.0, 0.0, 3.0], [3.0, 3.0, 3.0]])
+    d = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [1.0, 0.0, 0.0]])
+    t, tri = cast(bvh, o, d)
+    assert np.allclose(t[:2], [1.5, 2.5]) and (tri[:2] >= 0).all() and tri[2] == -1

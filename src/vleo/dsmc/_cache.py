@@ -6,7 +6,7 @@ stale and is dropped.
 Dropping deletes files, and other processes of the same checkout (parallel workflow jobs, a notebook)
 may be loading kernels from them. So:
 - the check runs once per process, when `vleo.dsmc` is imported (before any kernel loads from the
-  cache); when the stamp matches, it only hashes six small files and takes a lock (about a millisecond);
+  cache); when the stamp matches, it only hashes the kernel sources and takes a lock (about a millisecond);
 - every process that imported `vleo.dsmc` holds a shared `flock` on `__pycache__/kernels.lock` for its
   lifetime: "this cache is in use";
 - the cache is dropped only under the exclusive lock (taken without waiting), i.e. only when no other
@@ -26,7 +26,8 @@ from pathlib import Path
 _HERE = Path(__file__).parent
 _CACHE = _HERE / "__pycache__"
 _STAMP = _CACHE / "kernels.sha256"
-_KERNELS = ("rng.py", "records.py", "bvh.py", "injection.py", "wall.py", "cll.py", "trace.py", "bench.py")
+_KERNELS = ("rng.py", "records.py", "simd.py", "bvh.py", "injection.py", "wall.py", "cll.py", "trace.py",
+            "bench.py")
 
 _lock_file = None  # open for the life of the process: its shared lock marks the cache as in use
 _use_disk_cache: bool | None = None  # decided once per process

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from vleo.dsmc import simd
 from vleo.dsmc.records import BvhArrays
 
 LEAF_SIZE = 4  # a node with more triangles than this is split if the SAH says a split pays ...
@@ -16,30 +17,35 @@ MAX_LEAF = 12  # ... and always above this many
 # when testing its m triangles costs no more than TRAVERSAL_COST + the best split's expected tests
 TRAVERSAL_COST = 2.0
 _NBINS = 16  # SAH bins per axis
-# traversal scratch per thread: node ids and entry distances. A closest-hit query keeps at most one
-# deferred sibling per level, so a tree of depth d needs d - 1 entries; kernels take
-# max(STACK_SIZE, depth) (`Bvh.stack_size`), so no tree can overflow it (a balanced tree over 1e9
-# triangles has depth ~30)
+# traversal scratch per thread: child codes and entry distances. A closest-hit query defers at most three
+# children per wide level, so a wide tree of d levels needs 3 d entries; kernels take max(STACK_SIZE, 3 d + 1)
+# (`Bvh.stack_size`), so no tree can overflow it (a balanced tree over 1e9 triangles has ~15 wide levels)
 STACK_SIZE = 64
 
 
-# The traversal's layout (`pack_child_rows`): one 64-byte row per inner node holding both children's boxes in
-# float32, rounded outwards, and their links as int32: columns 0-5 the left child's box (lo xyz, hi xyz), 6-11
-# the right one's, then (read as int32) 12/13 the left/right child's row (>= 0) or, for a leaf, -(first + 1),
-# and 14/15 the leaf's triangle count. A visit reads one cache line for both boxes (the float64 rows took two
-# lines, one per child) and the tree takes a quarter of the memory, which matters once it outgrows the caches
-# (82k triangles: 1.7 MB against 3.4 MB). The boxes only grow by the rounding, so the traversal may open a box
-# it would have skipped but never skips one it needed: the closest hit, found by the same triangle test, is the
-# same. Row 0 is a virtual root whose left child is the tree's root and whose right child is empty.
-CHILD_ROW_WIDTH = 16
-C_LEFT, C_RIGHT, C_LEFT_COUNT, C_RIGHT_COUNT = 12, 13, 14, 15
-LEAF_CODE = 2**31  # a stack entry (int64) packs a leaf as -(first * LEAF_CODE + count) - 1 (int32 fields)
+# The traversal's layout (`pack_wide_rows`): a 4-wide tree collapsed from the binary SAH tree, one 128-byte row
+# per wide node (two cache lines) holding its up to four children's boxes in float32, rounded outwards, as
+# planes: columns 0-3 the children's lower x, 4-7 lower y, 8-11 lower z, 12-23 the upper x, y, z likewise
+# (`simd.box4_entry` loads each axis's four entry and four exit planes as one vector each), then, read as int64
+# (`codes`), columns 12-15 the children's codes: a row >= 0, or a leaf -(first * LEAF_CODE + count) - 1. An
+# unused child is an empty box (lower +inf, upper -inf) no ray enters. A binary node's wide row takes its two
+# children, then replaces the inner child of largest surface area by its two children until there are four (or
+# none is left), so a wide level spans about two binary ones: half the serial chain of node visits, and one
+# vector test of four boxes per visit instead of two scalar tests per binary node. The boxes only grow by the
+# rounding, so the traversal may open a box it would have skipped but never skips one it needed: the closest
+# hit, found by the same triangle test and tie rule, is the same. Row 0 is the root (a leaf root is row 0's only
+# child).
+WIDE = 4
+ROW_WIDTH = simd.ROW_WIDTH
+PLANES_HI = simd.PLANES_HI
+CODES = 12  # first int64 column of the children's codes
+LEAF_CODE = 2**31  # a code packs a leaf as -(first * LEAF_CODE + count) - 1
 
 
 def _aligned_f32_rows(n_rows: int) -> np.ndarray:
-    raw = np.zeros(n_rows * CHILD_ROW_WIDTH * 4 + 64, np.uint8)
-    off = (-raw.ctypes.data) % 64
-    return raw[off:off + n_rows * CHILD_ROW_WIDTH * 4].view(np.float32).reshape(n_rows, CHILD_ROW_WIDTH)
+    raw = np.zeros(n_rows * ROW_WIDTH * 4 + 128, np.uint8)
+    off = (-raw.ctypes.data) % 128
+    return raw[off:off + n_rows * ROW_WIDTH * 4].view(np.float32).reshape(n_rows, ROW_WIDTH)
 
 
 def _f32_out(x: np.ndarray, down: bool) -> np.ndarray:
@@ -56,40 +62,83 @@ def _f32_out(x: np.ndarray, down: bool) -> np.ndarray:
     return y
 
 
-def pack_child_rows(nodes: np.ndarray, first: np.ndarray, count: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(rows float32 (K, 16), the same memory as int32) of the binary tree `nodes`/`first`/`count` (Bvh): the
-    traversal's layout (see CHILD_ROW_WIDTH), row 0 the virtual root, then one row per inner node."""
+@njit(cache=True)
+def _collapse(first, count, area):
+    """The wide tree's rows as binary node ids (R, WIDE) (-1: unused), each row's binary node, and the number
+    of wide levels. Rows in breadth-first order; row 0 the root."""
+    n = first.shape[0]
+    kids = np.full((n, WIDE), -1, np.int64)
+    row_node = np.empty(n, np.int64)
+    row_level = np.empty(n, np.int64)
+    row_node[0], row_level[0] = 0, 1
+    n_rows, head, levels = 1, 0, 1
+    while head < n_rows:
+        r, node = head, row_node[head]
+        head += 1
+        levels = max(levels, row_level[r])
+        if count[node] > 0:  # a leaf root: the row's only child
+            kids[r, 0] = node
+            continue
+        kids[r, 0], kids[r, 1] = first[node], first[node] + 1
+        m = 2
+        while m < WIDE:
+            pick, best = -1, -1.0
+            for j in range(m):
+                k = kids[r, j]
+                if count[k] == 0 and area[k] > best:
+                    pick, best = j, area[k]
+            if pick < 0:
+                break
+            k = kids[r, pick]
+            for j in range(m, pick + 1, -1):  # make room after `pick` for its right child
+                kids[r, j] = kids[r, j - 1]
+            kids[r, pick], kids[r, pick + 1] = first[k], first[k] + 1
+            m += 1
+        for j in range(m):
+            k = kids[r, j]
+            if count[k] == 0:
+                row_node[n_rows], row_level[n_rows] = k, row_level[r] + 1
+                n_rows += 1
+    return kids[:n_rows].copy(), row_node[:n_rows].copy(), levels
+
+
+def pack_wide_rows(nodes: np.ndarray, first: np.ndarray, count: np.ndarray):
+    """(rows float32 (R, ROW_WIDTH), the same memory as int64 `codes` (R, ROW_WIDTH / 2), wide levels) of the binary
+    tree `nodes`/`first`/`count` (Bvh): the traversal's 4-wide layout (see WIDE)."""
     if len(first) >= 2**31 - 1:
-        raise ValueError(f"{len(first)} BVH nodes do not fit the traversal's int32 links")
-    inner = np.nonzero(count == 0)[0]
+        raise ValueError(f"{len(first)} BVH nodes do not fit the traversal's int32 leaf fields")
+    lo, hi = nodes[:, :3], nodes[:, 3:]
+    ext = np.maximum(hi - lo, 0.0)
+    area = 2.0 * (ext[:, 0] * ext[:, 1] + ext[:, 1] * ext[:, 2] + ext[:, 2] * ext[:, 0])
+    kids, row_node, levels = _collapse(first, count, area)
+    n_rows = len(row_node)
+    rows = _aligned_f32_rows(n_rows)
+    codes = rows.view(np.int64)
+    rows[:, :PLANES_HI] = np.inf  # unused children: empty boxes
+    rows[:, PLANES_HI:2 * PLANES_HI] = -np.inf
+    codes[:, CODES:] = 0
     row_of = np.full(len(first), -1, np.int64)
-    row_of[inner] = np.arange(1, len(inner) + 1)
-    rows = _aligned_f32_rows(len(inner) + 1)
-    ints = rows.view(np.int32)
-    # the virtual root: left child the tree's root, right child an empty box (lo = +inf > hi = -inf)
-    rows[0, 0:3], rows[0, 3:6] = _f32_out(nodes[0, :3], True), _f32_out(nodes[0, 3:], False)
-    rows[0, 6:9], rows[0, 9:12] = np.inf, -np.inf
-    ints[0, C_LEFT] = row_of[0] if count[0] == 0 else -first[0] - 1
-    ints[0, C_LEFT_COUNT] = count[0]
-    ints[0, C_RIGHT], ints[0, C_RIGHT_COUNT] = 0, 0  # never reached: its box is empty
-    r = row_of[inner]
-    for side, off in ((0, 0), (1, 6)):
-        ch = first[inner] + side
-        rows[r, off:off + 3] = _f32_out(nodes[ch, :3], True)
-        rows[r, off + 3:off + 6] = _f32_out(nodes[ch, 3:], False)
-        leaf = count[ch] > 0
-        ints[r, C_LEFT + side] = np.where(leaf, -first[ch] - 1, row_of[ch])
-        ints[r, C_LEFT_COUNT + side] = np.where(leaf, count[ch], 0)
-    return rows, ints
+    row_of[row_node] = np.arange(n_rows)
+    lo32, hi32 = _f32_out(lo, True), _f32_out(hi, False)
+    for j in range(WIDE):
+        r = np.nonzero(kids[:, j] >= 0)[0]
+        k = kids[r, j]
+        for axis in range(3):
+            rows[r, 4 * axis + j] = lo32[k, axis]
+            rows[r, PLANES_HI + 4 * axis + j] = hi32[k, axis]
+        leaf = count[k] > 0
+        codes[r, CODES + j] = np.where(leaf, -(first[k].astype(np.int64) * LEAF_CODE + count[k]) - 1, row_of[k])
+    return rows, codes, int(levels)
 
 
 @dataclass
 class Bvh:
     """Nodes: `nodes` (M, 6) boxes, lo xyz then hi xyz; `first`, `count`: a leaf holds triangles
     first..first+count-1 (in BVH order), an inner node (count = 0) has children first and first + 1;
-    the traversal reads the same tree as `child_rows`/`child_links` (`pack_child_rows`). Triangles in BVH order:
-    `tris` (T, 9) packed vertices v0, v1, v2, `normal` the outward unit normals, and `tri_index` maps them
-    back to the mesh's face numbers. `levels`: depth of the tree (the root alone: 1)."""
+    the traversal reads the same tree collapsed to 4 wide, `wide_rows`/`wide_codes` (`pack_wide_rows`), of
+    `wide_levels` levels. Triangles in BVH order: `tris` (T, 9) packed vertices v0, v1, v2, `normal` the outward
+    unit normals, and `tri_index` maps them back to the mesh's face numbers. `levels`: depth of the binary tree
+    (the root alone: 1)."""
 
     first: np.ndarray
     count: np.ndarray
@@ -98,12 +147,13 @@ class Bvh:
     nodes: np.ndarray
     tris: np.ndarray
     levels: int
-    child_rows: np.ndarray = None
-    child_links: np.ndarray = None
+    wide_rows: np.ndarray = None
+    wide_codes: np.ndarray = None
+    wide_levels: int = 0
 
     def __post_init__(self):
-        if self.child_rows is None:
-            self.child_rows, self.child_links = pack_child_rows(self.nodes, self.first, self.count)
+        if self.wide_rows is None:
+            self.wide_rows, self.wide_codes, self.wide_levels = pack_wide_rows(self.nodes, self.first, self.count)
 
     @property
     def n_nodes(self) -> int:
@@ -112,14 +162,14 @@ class Bvh:
     @property
     def stack_size(self) -> int:
         """Traversal stack entries a closest-hit query on this tree needs (with headroom)."""
-        return max(STACK_SIZE, self.levels + 1)  # + 1: the virtual root
+        return max(STACK_SIZE, 3 * self.wide_levels + 1)
 
     def depth(self) -> int:
         return self.levels
 
     def arrays(self) -> BvhArrays:
         """The tree as the tracing kernel's record."""
-        return BvhArrays(self.child_rows, self.child_links, self.tris, self.normal, self.tri_index, self.stack_size)
+        return BvhArrays(self.wide_rows, self.wide_codes, self.tris, self.normal, self.tri_index, self.stack_size)
 
 
 @njit(cache=True)
@@ -310,42 +360,51 @@ def _pick(k, x, y, z):
 
 
 @njit(cache=True, inline="always")
-def _child_box(ox, oy, oz, ix, iy, iz, fx, fy, fz, flat, nx, ny, nz, rows, r, off, tmax):
-    """Entry distance of the ray into the float32 box at columns off..off+5 of child row r (`pack_child_rows`),
-    or inf when it misses within [0, tmax]. A ray with no zero direction component uses the entry planes
-    (nx, ny, nz: lo or hi column per axis) chosen once per ray, so no compare-and-swap per box; the products
-    are `_axis`'s, which a ray with a zero component takes. The float32 corners are exact in float64."""
-    if flat:
-        tn, tf = _axis(ox, ix, fx, np.float64(rows[r, off]), np.float64(rows[r, off + 3]), 0.0, tmax)
-        tn, tf = _axis(oy, iy, fy, np.float64(rows[r, off + 1]), np.float64(rows[r, off + 4]), tn, tf)
-        tn, tf = _axis(oz, iz, fz, np.float64(rows[r, off + 2]), np.float64(rows[r, off + 5]), tn, tf)
-    else:
-        tn = max(max(0.0, (np.float64(rows[r, off + nx]) - ox) * ix),
-                 max((np.float64(rows[r, off + ny]) - oy) * iy, (np.float64(rows[r, off + nz]) - oz) * iz))
-        tf = min(min(tmax, (np.float64(rows[r, off + (nx + 3) % 6]) - ox) * ix),
-                 min((np.float64(rows[r, off + (ny + 3) % 6]) - oy) * iy,
-                     (np.float64(rows[r, off + (nz + 3) % 6]) - oz) * iz))
-    if tn <= tf * (1.0 + 2.4e-15) + 1e-300:
-        return tn
-    return np.inf
+def _box4_general(rows, r, ox, oy, oz, ix, iy, iz, fx, fy, fz, tmax):
+    """`simd.box4_entry` for a ray with a zero direction component (flat on that axis): `_axis`'s test of each
+    of the four boxes."""
+    t0 = t1 = t2 = t3 = np.inf
+    for j in range(WIDE):
+        tn, tf = _axis(ox, ix, fx, np.float64(rows[r, j]), np.float64(rows[r, PLANES_HI + j]), 0.0, tmax)
+        tn, tf = _axis(oy, iy, fy, np.float64(rows[r, 4 + j]), np.float64(rows[r, PLANES_HI + 4 + j]), tn, tf)
+        tn, tf = _axis(oz, iz, fz, np.float64(rows[r, 8 + j]), np.float64(rows[r, PLANES_HI + 8 + j]), tn, tf)
+        t = tn if tn <= tf * (1.0 + simd.ENTRY_SLACK) + 1e-300 else np.inf
+        if j == 0:
+            t0 = t
+        elif j == 1:
+            t1 = t
+        elif j == 2:
+            t2 = t
+        else:
+            t3 = t
+    return t0, t1, t2, t3
+
+
+@njit(cache=True, inline="always")
+def _order2(ta, ca, tb, cb):
+    """The pair (t, code) with the smaller t first (selects, no branch: a step of the sorting network)."""
+    swap = tb < ta
+    return (tb if swap else ta), (cb if swap else ca), (ta if swap else tb), (ca if swap else cb)
 
 
 # error_model="numpy": divisions skip Python's zero check (no divisor here can be zero: det == 0 is
 # rejected before dividing, and the dominant component of a unit direction is >= 1/sqrt(3))
 @njit(cache=True, error_model="numpy")
-def closest_hit(ox, oy, oz, dx, dy, dz, tmax, skip, rows, links, tris, order, stack, stack_t):
+def closest_hit(ox, oy, oz, dx, dy, dz, tmax, skip, rows, codes, tris, order, stack, stack_t):
     """Nearest triangle hit by the ray o + t d, 0 < t < tmax, ignoring triangle `skip` (the one the ray
     leaves from). Watertight: a ray through a shared edge or vertex hits at least one of its triangles.
     Ties (triangles at exactly the same t, e.g. a ray through a shared edge) go to the smallest mesh face
     number `order[tri]`, so the answer depends neither on the tree's shape nor on the order it is walked.
-    rows, links: the child rows (`pack_child_rows`: both children's float32 boxes, then their links read
-    through the int32 view `links`); tris: (T, 9) vertices in BVH order; stack, stack_t: scratch (child codes:
-    a row >= 0 or a leaf -(first * LEAF_CODE + count) - 1, and their entry distances). Returns (t, triangle in
-    BVH order or -1)."""
+    rows, codes: the wide rows (`pack_wide_rows`: four children's float32 boxes, then their codes read through
+    the int64 view `codes`); tris: (T, 9) vertices in BVH order; stack, stack_t: scratch (child codes and their
+    entry distances). Returns (t, triangle in BVH order or -1)."""
     ix, iy, iz = _safe_inv(dx), _safe_inv(dy), _safe_inv(dz)
     fx, fy, fz = dx == 0.0, dy == 0.0, dz == 0.0
     flat = fx or fy or fz  # a ray parallel to a slab takes `_axis`'s general test
-    nx, ny, nz = (0 if dx > 0.0 else 3), (1 if dy > 0.0 else 4), (2 if dz > 0.0 else 5)  # entry planes
+    # entry planes per axis: the lower one for a positive direction component, else the upper one
+    nx = 0 if dx > 0.0 else PLANES_HI
+    ny = 4 if dy > 0.0 else PLANES_HI + 4
+    nz = 8 if dz > 0.0 else PLANES_HI + 8
     # ray-dependent shear of the watertight test: z along the dominant direction component
     ax, ay, az = abs(dx), abs(dy), abs(dz)
     if ax >= ay and ax >= az:
@@ -364,10 +423,11 @@ def closest_hit(ox, oy, oz, dx, dy, dz, tmax, skip, rows, links, tris, order, st
 
     best_t, best = tmax, -1
     sp = 0
-    ref, cnt = 0, 0  # the virtual root row
+    code = np.int64(0)  # the root row
     while True:
-        if ref < 0:  # a leaf: triangles f .. f + cnt - 1
-            f = -ref - 1
+        if code < 0:  # a leaf: triangles f .. f + cnt - 1
+            q = -code - 1
+            f, cnt = q // LEAF_CODE, q % LEAF_CODE
             for tri in range(f, f + cnt):
                 if tri == skip:
                     continue
@@ -392,21 +452,28 @@ def closest_hit(ox, oy, oz, dx, dy, dz, tmax, skip, rows, links, tris, order, st
                 if t > 0.0 and (t < best_t or (t == best_t and best >= 0 and order[tri] < order[best])):
                     best_t, best = t, tri
         else:
-            tl = _child_box(ox, oy, oz, ix, iy, iz, fx, fy, fz, flat, nx, ny, nz, rows, ref, 0, best_t)
-            tr = _child_box(ox, oy, oz, ix, iy, iz, fx, fy, fz, flat, nx, ny, nz, rows, ref, 6, best_t)
-            lref, rref = links[ref, C_LEFT], links[ref, C_RIGHT]
-            lcnt, rcnt = links[ref, C_LEFT_COUNT], links[ref, C_RIGHT_COUNT]
-            if tl < np.inf:
-                if tr < np.inf:  # visit the nearer child first, keep the other with its entry distance
-                    if tr < tl:
-                        lref, rref, lcnt, rcnt, tl, tr = rref, lref, rcnt, lcnt, tr, tl
-                    stack[sp] = rref if rref >= 0 else -(np.int64(-rref - 1) * LEAF_CODE + rcnt) - 1
-                    stack_t[sp] = tr
-                    sp += 1
-                ref, cnt = lref, lcnt
-                continue
-            if tr < np.inf:
-                ref, cnt = rref, rcnt
+            r = code
+            if flat:
+                t0, t1, t2, t3 = _box4_general(rows, r, ox, oy, oz, ix, iy, iz, fx, fy, fz, best_t)
+            else:
+                t0, t1, t2, t3 = simd.box4_entry(rows, r, nx, ny, nz, ox, oy, oz, ix, iy, iz, best_t)
+            c0, c1, c2, c3 = codes[r, CODES], codes[r, CODES + 1], codes[r, CODES + 2], codes[r, CODES + 3]
+            # the four children by entry distance (a sorting network: five branch-free steps; missed ones, at
+            # inf, last), then the nearest visited next and the others deferred, farthest deepest in the stack
+            t0, c0, t1, c1 = _order2(t0, c0, t1, c1)
+            t2, c2, t3, c3 = _order2(t2, c2, t3, c3)
+            t0, c0, t2, c2 = _order2(t0, c0, t2, c2)
+            t1, c1, t3, c3 = _order2(t1, c1, t3, c3)
+            t1, c1, t2, c2 = _order2(t1, c1, t2, c2)
+            if t0 < np.inf:
+                # each written, kept only if entered (sp moves on by 0 or 1): no branch per child
+                stack[sp], stack_t[sp] = c3, t3
+                sp += t3 < np.inf
+                stack[sp], stack_t[sp] = c2, t2
+                sp += t2 < np.inf
+                stack[sp], stack_t[sp] = c1, t1
+                sp += t1 < np.inf
+                code = c0
                 continue
         # pop until a child that can still hold a nearer (or, for the tie rule, an equally near) hit
         while True:
@@ -415,9 +482,4 @@ def closest_hit(ox, oy, oz, dx, dy, dz, tmax, skip, rows, links, tris, order, st
             sp -= 1
             if stack_t[sp] <= best_t:
                 code = stack[sp]
-                if code >= 0:
-                    ref, cnt = code, 0
-                else:
-                    q = -code - 1
-                    ref, cnt = -(q // LEAF_CODE) - 1, q % LEAF_CODE
                 break

@@ -36,9 +36,9 @@ Gas = namedtuple("Gas", ["masses", "thermal_speeds"])
 Wall = namedtuple("Wall", ["model", "alpha_t", "g", "alpha_n", "sigma_t", "thermal_speeds"])
 WALL_MAXWELL, WALL_CLL = 0, 1
 
-# BVH in flat arrays (see bvh.Bvh): the traversal's child rows (both children's boxes as float32 and their
-# links: `bvh.pack_child_rows`) and the same memory as int32, packed triangles, outward normals, the mesh face
-# number of each triangle (closest-hit ties), and the traversal stack size the tree needs
+# BVH in flat arrays (see bvh.Bvh): the traversal's 4-wide rows (four children's boxes as float32 planes, then
+# their codes: `bvh.pack_wide_rows`) and the same memory as int64, packed triangles, outward normals, the mesh
+# face number of each triangle (closest-hit ties), and the traversal stack size the tree needs
 BvhArrays = namedtuple("BvhArrays", ["nodes", "links", "tris", "normal", "order", "stack_size"])
 
 # the first flights of one kernel call (trace.first_flights): per particle q = b * (p1 - p0) + (i - p0) of
