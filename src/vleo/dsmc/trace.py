@@ -31,6 +31,8 @@ N_FIELD = 4
 # first flights (`first_flights`): rays cast per work item, and the most bins per face edge of the ray order
 CAST_BLOCK = 1024
 MAX_BIN_BITS = 8
+# hits a slot keeps before adding them to its triangle tallies (`add_hits`): 512 x 48 bytes, within L1
+HIT_BUFFER = 512
 
 
 @njit(cache=True, inline="always")
@@ -129,15 +131,36 @@ def moment_about(ref, hx, hy, hz, jx, jy, jz):
 
 
 @njit(cache=True, inline="always")
-def tally_hit(tri_t, prof_drag, profile, b, tri, hx, hy, hz, jx, jy, jz, e, wgt):
-    """Add one hit to the slot's row of triangle `tri` (impulse, energy, hit rate) and its drag to the
-    slice of batch b's profile `prof_drag` (= profile.drag, passed as an array: see trace_chunk) that
-    holds the hit point (distance from the nose along the flow)."""
-    tri_t[tri, 0] += jx
-    tri_t[tri, 1] += jy
-    tri_t[tri, 2] += jz
-    tri_t[tri, 3] += e
-    tri_t[tri, 4] += wgt
+def buffer_hit(hb_tri, hb_val, nb, tri, jx, jy, jz, e, wgt):
+    """Keep one hit for the slot's triangle tallies (`add_hits`): entry nb of the buffer."""
+    hb_tri[nb] = tri
+    hb_val[nb, 0] = jx
+    hb_val[nb, 1] = jy
+    hb_val[nb, 2] = jz
+    hb_val[nb, 3] = e
+    hb_val[nb, 4] = wgt
+
+
+@njit(cache=True, inline="always")
+def add_hits(tri_t, hb_tri, hb_val, nb):
+    """Add the buffered hits 0..nb-1 to the slot's rows of their triangles (impulse, energy, hit rate), in the
+    order they were made: each sum takes its terms in the order the unbuffered tally took them, so the same bits.
+    Why buffer: a large mesh's tallies (slots x triangles x 5 float64: 52 MB on 82k triangles) miss the caches
+    on nearly every hit; between the hits' wall-model arithmetic the core keeps only a few such misses in
+    flight, while this tight loop of independent updates overlaps many."""
+    for k in range(nb):
+        tri = hb_tri[k]
+        tri_t[tri, 0] += hb_val[k, 0]
+        tri_t[tri, 1] += hb_val[k, 1]
+        tri_t[tri, 2] += hb_val[k, 2]
+        tri_t[tri, 3] += hb_val[k, 3]
+        tri_t[tri, 4] += hb_val[k, 4]
+
+
+@njit(cache=True, inline="always")
+def tally_profile(prof_drag, profile, b, hx, hy, hz, jx, jy, jz):
+    """Add one hit's drag to the slice of batch b's profile `prof_drag` (= profile.drag, passed as an array: see
+    trace_chunk) that holds the hit point (distance from the nose along the flow)."""
     u = profile.flow_dir
     ib = int((hx * u[0] + hy * u[1] + hz * u[2] - profile.s0) / profile.ds)
     ib = min(max(ib, 0), prof_drag.shape[1] - 1)
@@ -294,6 +317,9 @@ def trace_chunk(p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, firs
         stack = np.empty(bvh.stack_size, np.int64)
         stack_t = np.empty(bvh.stack_size)
         tri_t = s_tri[s]
+        hb_tri = np.empty(HIT_BUFFER, np.int64)
+        hb_val = np.empty((HIT_BUFFER, N_TRI))
+        nb = 0
         fld = s_field[s]
         grp_t = s_grp[s]
         for b in range(s, n_batches, n_slots):
@@ -378,7 +404,12 @@ def trace_chunk(p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, firs
                         my += dmy
                         mz += dmz
                         heat += e
-                        tally_hit(tri_t, b_prof, profile, b, tri, hx, hy, hz, jx, jy, jz, e, wgt)
+                        buffer_hit(hb_tri, hb_val, nb, tri, jx, jy, jz, e, wgt)
+                        nb += 1
+                        if nb == HIT_BUFFER:
+                            add_hits(tri_t, hb_tri, hb_val, nb)
+                            nb = 0
+                        tally_profile(b_prof, profile, b, hx, hy, hz, jx, jy, jz)
                         hits += 1
                         n_hits += 1
                         if hits >= work.max_reflections:
@@ -408,3 +439,4 @@ def trace_chunk(p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, firs
             b_heat[b] += heat
             store_batch_stats(b_stats, b, n_hitp, n_multi, n_hits, n_cap, n_leak, n_exit, max_hits, n_rays)
             b_speed_dev[b] = dev
+        add_hits(tri_t, hb_tri, hb_val, nb)
