@@ -458,13 +458,13 @@ def closest_hit(ox, oy, oz, dx, dy, dz, tmax, skip, rows, codes, tris, order, st
             else:
                 t0, t1, t2, t3 = simd.box4_entry(rows, r, nx, ny, nz, ox, oy, oz, ix, iy, iz, best_t)
             c0, c1, c2, c3 = codes[r, CODES], codes[r, CODES + 1], codes[r, CODES + 2], codes[r, CODES + 3]
-            # the four children by entry distance (a sorting network: five branch-free steps; missed ones, at
-            # inf, last), then the nearest visited next and the others deferred, farthest deepest in the stack
+            # the nearest child to t0 in three branch-free steps (the first three of a sorting network: the pairs
+            # ordered, then their nearer ones), visited next; the others deferred as they come out (t3, the
+            # farther of the second pair, deepest). Ordering them fully (two more steps) cost more than the
+            # visits it saves: 3-10 % slower casts on four meshes
             t0, c0, t1, c1 = _order2(t0, c0, t1, c1)
             t2, c2, t3, c3 = _order2(t2, c2, t3, c3)
             t0, c0, t2, c2 = _order2(t0, c0, t2, c2)
-            t1, c1, t3, c3 = _order2(t1, c1, t3, c3)
-            t1, c1, t2, c2 = _order2(t1, c1, t2, c2)
             if t0 < np.inf:
                 # each written, kept only if entered (sp moves on by 0 or 1): no branch per child
                 stack[sp], stack_t[sp] = c3, t3
