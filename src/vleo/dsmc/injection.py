@@ -115,13 +115,22 @@ def inject_in_cell(lo, hi, drift, face, c, q0, q1, state):
     face, uniform over the cell; the Box-Muller uniform u1 of the tangential pair is drawn uniform on
     (q0, q1) (the whole (0, 1): q0 = 0, q1 = 1, bit-identical to an unstratified draw), i.e. the tangential
     thermal speed |v_t - V_t| = c sqrt(-ln u1) in the band of probability q1 - q0 (variance.py)."""
+    a = flux_normal_drift(drift, face, c)
+    w_gauss, w_ray = flux_normal_weights(a)
+    return inject_in_cell_w(lo, hi, drift, face, c, q0, q1, a, w_gauss, w_ray, state)
+
+
+@njit(cache=True, inline="always")
+def inject_in_cell_w(lo, hi, drift, face, c, q0, q1, a, w_gauss, w_ray, state):
+    """`inject_in_cell` given the face's normal drift a = `flux_normal_drift(drift, face, c)` and its sampler
+    weights `flux_normal_weights(a)`, which the tracing kernels compute once per (species, face) group."""
     axis = face // 2
     min_face = face % 2 == 0  # inward normal +axis
-    sgn = 1.0 if min_face else -1.0
     a1 = (axis + 1) % 3
     a2 = (axis + 2) % 3
     sig = c * np.sqrt(0.5)
-    x, state = sample_flux_normal(sgn * drift[axis] / c, state)
+    x, state = sample_flux_normal_w(a, w_gauss, w_ray, state)
+    sgn = 1.0 if min_face else -1.0
     z1, z2, state = _normal_band(q0, q1, state)
     u1, state = next_uniform(state)
     u2, state = next_uniform(state)
@@ -150,14 +159,35 @@ def _normal_band(q0, q1, state):
     return r * np.cos(2.0 * np.pi * u2), r * np.sin(2.0 * np.pi * u2), state
 
 
+@njit(cache=True, inline="always")
+def flux_normal_drift(drift, face, c):
+    """a: the inward drift component through `face` (FACES order) in units of the thermal speed c."""
+    sgn = 1.0 if face % 2 == 0 else -1.0
+    return sgn * drift[face // 2] / c
+
+
+@njit(cache=True, inline="always")
+def flux_normal_weights(a):
+    """The mixture weights of `sample_flux_normal`'s envelope for a >= 0 (Gaussian, two-sided Rayleigh); unused
+    (0, 0) for a < 0."""
+    if a >= 0.0:
+        return a * np.sqrt(np.pi) * 0.5 * (1.0 + math.erf(a)), 1.0 - 0.5 * np.exp(-a * a)
+    return 0.0, 0.0
+
+
 @njit(cache=True)
 def sample_flux_normal(a, state):
     """x > 0 with density ~ x exp(-(x - a)^2): the normal speed (in units of c) of molecules crossing
     a face whose inward drift component is a*c. Exact rejection sampling, any a."""
+    w_gauss, w_ray = flux_normal_weights(a)
+    return sample_flux_normal_w(a, w_gauss, w_ray, state)
+
+
+@njit(cache=True, inline="always")
+def sample_flux_normal_w(a, w_gauss, w_ray, state):
+    """`sample_flux_normal` given its weights `flux_normal_weights(a)` (computed once per group, not per draw)."""
     if a >= 0.0:
         # envelope (a + |y|) exp(-y^2), y = x - a > -a: mixture of a Gaussian and a two-sided Rayleigh
-        w_gauss = a * np.sqrt(np.pi) * 0.5 * (1.0 + math.erf(a))
-        w_ray = 1.0 - 0.5 * np.exp(-a * a)
         while True:
             u, state = next_uniform(state)
             if u * (w_gauss + w_ray) < w_gauss:

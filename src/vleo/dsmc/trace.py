@@ -16,7 +16,7 @@ from numba import njit, prange
 
 from vleo.dsmc.bvh import closest_hit
 from vleo.dsmc.cll import reflect_cll
-from vleo.dsmc.injection import inject_in_cell
+from vleo.dsmc.injection import flux_normal_drift, flux_normal_weights, inject_in_cell_w
 from vleo.dsmc.records import WALL_CLL
 from vleo.dsmc.rng import stream_key
 from vleo.dsmc.wall import expected_reflection, reflect
@@ -242,11 +242,13 @@ def first_flights(p0, p1, work, inj, gas, bvh):
             glo, ghi = inj.grp_lo[grp], inj.grp_hi[grp]
             axis = face // 2
             a1, a2 = (axis + 1) % 3, (axis + 2) % 3
+            a = flux_normal_drift(inj.drift, face, c)
+            w_gauss, w_ray = flux_normal_weights(a)  # once per group, not per particle
             for i in range(lo_i, hi_i):
                 q = b * n_b + i - p0
-                px, py, pz, vx, vy, vz, state = inject_in_cell(glo, ghi, inj.drift, face, c, inj.grp_q0[grp],
-                                                               inj.grp_q1[grp],
-                                                               stream_key(work.seed, b * work.n_per_batch + i))
+                px, py, pz, vx, vy, vz, state = inject_in_cell_w(glo, ghi, inj.drift, face, c, inj.grp_q0[grp],
+                                                                 inj.grp_q1[grp], a, w_gauss, w_ray,
+                                                                 stream_key(work.seed, b * work.n_per_batch + i))
                 pv[q, 0], pv[q, 1], pv[q, 2], pv[q, 3], pv[q, 4], pv[q, 5] = px, py, pz, vx, vy, vz
                 st[q] = state
                 u1 = px if a1 == 0 else (py if a1 == 1 else pz)
@@ -340,6 +342,8 @@ def trace_chunk(p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, firs
                 m = gas.masses[k]
                 wgt = inj.grp_weight[grp]
                 glo, ghi = inj.grp_lo[grp], inj.grp_hi[grp]  # the face (or face cell) the group starts on
+                a = flux_normal_drift(inj.drift, face, c)
+                w_gauss, w_ray = flux_normal_weights(a)
                 fx = fy = fz = 0.0
                 d_sum = d_sq = 0.0  # the group's per-particle drag contributions: sum and sum of squares
                 g_hits = 0
@@ -351,9 +355,10 @@ def trace_chunk(p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, firs
                         state = first.state[q]
                     else:
                         q = 0
-                        px, py, pz, vx, vy, vz, state = inject_in_cell(glo, ghi, inj.drift, face, c, inj.grp_q0[grp],
-                                                                       inj.grp_q1[grp],
-                                                                       stream_key(work.seed, b * n_per_batch + i))
+                        px, py, pz, vx, vy, vz, state = inject_in_cell_w(glo, ghi, inj.drift, face, c,
+                                                                         inj.grp_q0[grp], inj.grp_q1[grp], a,
+                                                                         w_gauss, w_ray,
+                                                                         stream_key(work.seed, b * n_per_batch + i))
                     skip = -1
                     hits = 0
                     pd = 0.0
