@@ -363,6 +363,9 @@ def trace_chunk(p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, firs
                     hits = 0
                     pd = 0.0
                     while True:
+                        if work.convex and hits > 0 and not field.on:
+                            n_exit += 1  # leaving a convex body, with no flow field to track it through
+                            break
                         v2s, speed, dx, dy, dz = flight_direction(vx, vy, vz)
                         if work.convex and hits > 0:
                             tri = -1  # leaving a convex body: no further hit is possible
