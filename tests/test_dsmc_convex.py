@@ -63,3 +63,21 @@ def test_moment_transfers_between_points_and_surface_tallies_add_up():
     assert (r1.surface.pressure_Pa >= 0).all() and r1.heat_W > 0
     assert r1.profile.drag_N.sum() == pytest.approx(r1.drag_N, rel=1e-9)
     assert r1.profile.area_m2.sum() == pytest.approx(body.area, rel=1e-9)
+
+
+def test_flow_field_tally_changes_nothing_else_on_a_convex_body():
+    """The field tally only adds track lengths: with a grid over the same injection box (margin 0) every force,
+    heat, counter and surface tally is the one of the run without it, bit for bit (a particle leaving a convex
+    body skips its last flight's direction when no field needs it, `trace_chunk`)."""
+    from vleo.dsmc.field import FieldSpec
+
+    body = trimesh.creation.icosphere(subdivisions=2, radius=0.1)
+    atm, surface = Atmosphere.paper_350km(), Surface(0.9, 0.8)
+    runs = [run_dsmc(body, atm, surface, 40_000, seed=5, aoa_deg=10.0, threads=2, batches=4, field=f)
+            for f in (None, FieldSpec(nx=6, ny=5, margin_m=0.0))]
+    off, on = runs
+    assert off.convex_shortcut and on.convex_shortcut and on.field is not None
+    assert np.array_equal(off.force_N, on.force_N) and np.array_equal(off.moment_Nm, on.moment_Nm)
+    assert off.heat_W == on.heat_W and off.hits == on.hits and off.lost_particles == on.lost_particles == 0
+    assert off.max_rel_speed_change == on.max_rel_speed_change
+    assert np.array_equal(off.surface.force, on.surface.force) and np.array_equal(off.surface.heat_W, on.surface.heat_W)
