@@ -212,8 +212,9 @@ def test_wide_rows_hold_each_childs_box_rounded_outwards_and_its_code():
     """The traversal's 4-wide float32 rows (`pack_wide_rows`): each row holds up to four children's boxes as
     planes, never smaller than the float64 ones (a ray that reaches a triangle always opens its boxes), within one
     float32 step of them, and codes that lead to the same child (a row) or leaf (first, count); every binary node
-    but the root is some row's child exactly once, every inner one has its row, unused children are empty boxes,
-    and a row of a binary node holds its subtree's nodes only (its children's boxes inside its own)."""
+    but the root is some row's child exactly once or was collapsed into a row, every inner child has its own row,
+    unused children are empty boxes, and a row of a binary node holds its subtree's nodes only (its children's
+    boxes inside its own). On this sphere the wide tree has about half the binary tree's levels."""
     from vleo.dsmc.bvh import CODES, LEAF_CODE, PLANES_HI, ROW_WIDTH, _collapse, pack_wide_rows
 
     mesh = trimesh.creation.icosphere(subdivisions=3, radius=0.37).apply_translation([0.3, -0.1, 2.0])
@@ -226,8 +227,7 @@ def test_wide_rows_hold_each_childs_box_rounded_outwards_and_its_code():
     kids, row_node, levels2 = _collapse(bvh.first, bvh.count, 2 * (ext[:, 0] * ext[:, 1] + ext[:, 1] * ext[:, 2]
                                                                    + ext[:, 2] * ext[:, 0]))
     assert levels2 == levels and row_node[0] == 0
-    # a wide level spans about two binary ones
-    assert levels <= (bvh.depth() + 1) // 2 + 2
+    assert levels <= (bvh.depth() + 1) // 2 + 2  # a wide level spans about two binary ones here
     row_of = {int(n): r for r, n in enumerate(row_node)}
     held = kids[kids >= 0]
     # one row for the root and for every inner binary node that a row holds as a child (the others are collapsed)
