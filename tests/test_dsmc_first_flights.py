@@ -9,7 +9,16 @@ from dsmc_compare import assert_same_results  # tests/ is on sys.path (rootdir c
 
 import vleo.dsmc.api as api
 from vleo.dsmc import FieldSpec, run_dsmc
-from vleo.dsmc.trace import MAX_BIN_BITS, _morton, bin_bits, first_flights, trace_chunk
+from vleo.dsmc.trace import (
+    MAX_BIN_BITS,
+    _morton,
+    bin_bits,
+    cast_in_order,
+    entry_order,
+    inject_first_flights,
+    to_particle_order,
+    trace_chunk,
+)
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.surface import Surface
 
@@ -60,12 +69,13 @@ def test_one_thread_and_two_give_the_same_sorted_first_flights(monkeypatch):
 
 
 def test_both_roads_share_one_compiled_tracing_kernel(monkeypatch):
-    """The empty NO_FIRST_FLIGHTS record has the field types of first_flights' output: one signature."""
+    """The empty NO_FIRST_FLIGHTS record has the field types of first_flights' output: one signature (of the
+    tracing kernel, and of each of first_flights' four kernels)."""
     box = trimesh.creation.box([0.1, 0.1, 0.1])
     _run(monkeypatch, IN_LOOP, box, Surface(1, 1), 2000, threads=1, batches=2)
     _run(monkeypatch, SORTED, box, Surface(1, 1), 2000, threads=1, batches=2)
     assert len(trace_chunk.signatures) == 1
-    assert len(first_flights.signatures) == 1
+    assert all(len(k.signatures) == 1 for k in (inject_first_flights, entry_order, cast_in_order, to_particle_order))
 
 
 def test_morton_keys_are_a_bijection_of_the_bins():

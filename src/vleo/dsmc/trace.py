@@ -213,8 +213,6 @@ def bin_bits(n):
     return bits
 
 
-# error_model="numpy": as trace_chunk (speeds are never zero)
-@njit(cache=True, parallel=True, error_model="numpy")
 def first_flights(p0, p1, work, inj, gas, bvh):
     """Inject particles p0..p1-1 of every batch and cast each one's first ray. Returns, per particle q =
     b * (p1 - p0) + (i - p0): position and velocity (q, 6), its stream after the injection's draws, and its
@@ -223,7 +221,22 @@ def first_flights(p0, p1, work, inj, gas, bvh):
     The rays are cast in the order of their entry points: box face, then the Morton order of a grid of
     2**bits x 2**bits bins over that face, so that rays cast one after another walk the same BVH nodes and
     triangles (they stay in cache; the traversal's branches repeat). A ray's hit does not depend on when it
-    is cast, so every number is the one of casting in index order."""
+    is cast, so every number is the one of casting in index order.
+
+    Four kernels, not one: the same loops in one parallel function ran 11 % slower on one thread and scaled
+    1.71x instead of 1.89x on two (icosphere 6, the eighth speed round, docs/speed.md)."""
+    pv, st, key, per_face = inject_first_flights(p0, p1, work, inj, gas)
+    perm, pos = entry_order(key, per_face)
+    t_cast, tri_cast = cast_in_order(pv, perm, bvh)
+    t_first, tri_first = to_particle_order(t_cast, tri_cast, pos)
+    return pv, st, t_first, tri_first
+
+
+# error_model="numpy": as trace_chunk (speeds are never zero)
+@njit(cache=True, parallel=True, error_model="numpy")
+def inject_first_flights(p0, p1, work, inj, gas):
+    """`first_flights`' particles injected: (position and velocity (q, 6), stream, entry key, keys per face); the
+    key is the box face, then the Morton order of the particle's bin on it."""
     n_b = p1 - p0
     n = work.n_batches * n_b
     bits = bin_bits(n)
@@ -255,20 +268,35 @@ def first_flights(p0, p1, work, inj, gas, bvh):
                 u2 = px if a2 == 0 else (py if a2 == 1 else pz)
                 key[q] = face * per_face + _morton(_face_bin(u1, lo[a1], hi[a1], bins),
                                                    _face_bin(u2, lo[a2], hi[a2], bins), bits)
-    # counting sort of the particles by key (stable): perm lists them in the order their rays are cast
+    return pv, st, key, per_face
+
+
+@njit(cache=True)
+def entry_order(key, per_face):
+    """Counting sort of the particles by key (stable): (perm, the particle cast r-th; pos, the place of
+    particle q in the cast order)."""
+    n = key.shape[0]
     start = np.zeros(6 * per_face + 1, np.int64)
     for q in range(n):
         start[key[q] + 1] += 1
     for k in range(1, start.shape[0]):
         start[k] += start[k - 1]
-    perm = np.empty(n, np.int64)  # particle cast r-th
-    pos = np.empty(n, np.int64)  # place of particle q in the cast order
+    perm = np.empty(n, np.int64)
+    pos = np.empty(n, np.int64)
     for q in range(n):
         pos[q] = start[key[q]]
         perm[pos[q]] = q
         start[key[q]] += 1
-    # hits stored in cast order, each block's by its own thread (written straight to particle order, two threads'
-    # scattered writes would share cache lines and pass them back and forth)
+    return perm, pos
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def cast_in_order(pv, perm, bvh):
+    """The first rays of particles perm[0], perm[1], ... (positions and velocities `pv`), in that order, in blocks
+    of CAST_BLOCK per work item: (t, triangle) in cast order, each block's stored by its own thread (written
+    straight to particle order, two threads' scattered writes would share cache lines and pass them back and
+    forth)."""
+    n = pv.shape[0]
     t_cast = np.empty(n)
     tri_cast = np.empty(n, np.int64)
     for blk in prange((n + CAST_BLOCK - 1) // CAST_BLOCK):
@@ -288,13 +316,20 @@ def first_flights(p0, p1, work, inj, gas, bvh):
             t_cast[r], tri_cast[r] = closest_hit(rays[k, 0], rays[k, 1], rays[k, 2], rays[k, 3], rays[k, 4],
                                                  rays[k, 5], np.inf, -1, bvh.nodes, bvh.links, bvh.tris, bvh.order,
                                                  stack, stack_t)
+    return t_cast, tri_cast
+
+
+@njit(cache=True, parallel=True)
+def to_particle_order(t_cast, tri_cast, pos):
+    """The hits of `cast_in_order` back in particle order, a block of particles per work item."""
+    n = pos.shape[0]
     t_first = np.empty(n)
     tri_first = np.empty(n, np.int64)
-    for blk in prange((n + CAST_BLOCK - 1) // CAST_BLOCK):  # back to particle order, a block of q per thread
+    for blk in prange((n + CAST_BLOCK - 1) // CAST_BLOCK):
         for q in range(blk * CAST_BLOCK, min(n, (blk + 1) * CAST_BLOCK)):
             t_first[q] = t_cast[pos[q]]
             tri_first[q] = tri_cast[pos[q]]
-    return pv, st, t_first, tri_first
+    return t_first, tri_first
 
 
 # error_model="numpy": no Python zero-division checks in the hot loop (speeds are never zero)
