@@ -223,9 +223,7 @@ def test_wide_rows_hold_each_childs_box_rounded_outwards_and_its_code():
     assert rows.ctypes.data % 128 == 0 and rows.shape[1] == ROW_WIDTH and codes.base is not None
     inner = np.nonzero(bvh.count == 0)[0]
     lo, hi = bvh.nodes[:, :3], bvh.nodes[:, 3:]
-    ext = hi - lo
-    kids, row_node, levels2 = _collapse(bvh.first, bvh.count, 2 * (ext[:, 0] * ext[:, 1] + ext[:, 1] * ext[:, 2]
-                                                                   + ext[:, 2] * ext[:, 0]))
+    kids, row_node, levels2 = _collapse(bvh.first, bvh.count, bvh.nodes)
     assert levels2 == levels and row_node[0] == 0
     assert levels <= (bvh.depth() + 1) // 2 + 2  # a wide level spans about two binary ones here
     row_of = {int(n): r for r, n in enumerate(row_node)}

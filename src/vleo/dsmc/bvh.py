@@ -63,7 +63,7 @@ def _f32_out(x: np.ndarray, down: bool) -> np.ndarray:
 
 
 @njit(cache=True)
-def _collapse(first, count, area):
+def _collapse(first, count, nodes):
     """The wide tree's rows as binary node ids (R, WIDE) (-1: unused), each row's binary node, and the number
     of wide levels. Rows in breadth-first order; row 0 the root."""
     n = first.shape[0]
@@ -85,8 +85,10 @@ def _collapse(first, count, area):
             pick, best = -1, -1.0
             for j in range(m):
                 k = kids[r, j]
-                if count[k] == 0 and area[k] > best:
-                    pick, best = j, area[k]
+                if count[k] == 0:
+                    area = _area(nodes[k, :3], nodes[k, 3:])  # the build's SAH area
+                    if area > best:
+                        pick, best = j, area
             if pick < 0:
                 break
             k = kids[r, pick]
@@ -108,9 +110,7 @@ def pack_wide_rows(nodes: np.ndarray, first: np.ndarray, count: np.ndarray):
     if len(first) >= 2**31 - 1:
         raise ValueError(f"{len(first)} BVH nodes do not fit the traversal's int32 leaf fields")
     lo, hi = nodes[:, :3], nodes[:, 3:]
-    ext = np.maximum(hi - lo, 0.0)
-    area = 2.0 * (ext[:, 0] * ext[:, 1] + ext[:, 1] * ext[:, 2] + ext[:, 2] * ext[:, 0])
-    kids, row_node, levels = _collapse(first, count, area)
+    kids, row_node, levels = _collapse(first, count, nodes)
     n_rows = len(row_node)
     rows = _aligned_f32_rows(n_rows)
     codes = rows.view(np.int64)
@@ -360,24 +360,22 @@ def _pick(k, x, y, z):
 
 
 @njit(cache=True, inline="always")
+def _box_general(rows, r, j, ox, oy, oz, ix, iy, iz, fx, fy, fz, tmax):
+    """Entry distance of the ray into child j's box of row r, or inf where it misses within [0, tmax]: `_axis`'s
+    test, for a ray with a zero direction component (flat on that axis)."""
+    tn, tf = _axis(ox, ix, fx, np.float64(rows[r, j]), np.float64(rows[r, PLANES_HI + j]), 0.0, tmax)
+    tn, tf = _axis(oy, iy, fy, np.float64(rows[r, 4 + j]), np.float64(rows[r, PLANES_HI + 4 + j]), tn, tf)
+    tn, tf = _axis(oz, iz, fz, np.float64(rows[r, 8 + j]), np.float64(rows[r, PLANES_HI + 8 + j]), tn, tf)
+    return tn if tn <= tf * (1.0 + simd.ENTRY_SLACK) + 1e-300 else np.inf
+
+
+@njit(cache=True, inline="always")
 def _box4_general(rows, r, ox, oy, oz, ix, iy, iz, fx, fy, fz, tmax):
-    """`simd.box4_entry` for a ray with a zero direction component (flat on that axis): `_axis`'s test of each
-    of the four boxes."""
-    t0 = t1 = t2 = t3 = np.inf
-    for j in range(WIDE):
-        tn, tf = _axis(ox, ix, fx, np.float64(rows[r, j]), np.float64(rows[r, PLANES_HI + j]), 0.0, tmax)
-        tn, tf = _axis(oy, iy, fy, np.float64(rows[r, 4 + j]), np.float64(rows[r, PLANES_HI + 4 + j]), tn, tf)
-        tn, tf = _axis(oz, iz, fz, np.float64(rows[r, 8 + j]), np.float64(rows[r, PLANES_HI + 8 + j]), tn, tf)
-        t = tn if tn <= tf * (1.0 + simd.ENTRY_SLACK) + 1e-300 else np.inf
-        if j == 0:
-            t0 = t
-        elif j == 1:
-            t1 = t
-        elif j == 2:
-            t2 = t
-        else:
-            t3 = t
-    return t0, t1, t2, t3
+    """`simd.box4_entry` for a ray with a zero direction component: `_box_general` of each of the four boxes."""
+    return (_box_general(rows, r, 0, ox, oy, oz, ix, iy, iz, fx, fy, fz, tmax),
+            _box_general(rows, r, 1, ox, oy, oz, ix, iy, iz, fx, fy, fz, tmax),
+            _box_general(rows, r, 2, ox, oy, oz, ix, iy, iz, fx, fy, fz, tmax),
+            _box_general(rows, r, 3, ox, oy, oz, ix, iy, iz, fx, fy, fz, tmax))
 
 
 @njit(cache=True, inline="always")
