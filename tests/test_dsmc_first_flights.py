@@ -10,6 +10,7 @@ from dsmc_compare import assert_same_results  # tests/ is on sys.path (rootdir c
 import vleo.dsmc.api as api
 from vleo.dsmc import FieldSpec, run_dsmc
 from vleo.dsmc.trace import (
+    ENTRY_PART_MIN,
     MAX_BIN_BITS,
     _morton,
     bin_bits,
@@ -76,6 +77,19 @@ def test_both_roads_share_one_compiled_tracing_kernel(monkeypatch):
     _run(monkeypatch, SORTED, box, Surface(1, 1), 2000, threads=1, batches=2)
     assert len(trace_chunk.signatures) == 1
     assert all(len(k.signatures) == 1 for k in (inject_first_flights, entry_order, cast_in_order, to_particle_order))
+
+
+@pytest.mark.parametrize("threads", [1, 2, 3, 7])
+def test_the_entry_order_is_the_stable_sort_for_any_number_of_parts(threads):
+    """Keys of 6 faces x 4**5 bins, many shared, on enough particles for up to 7 parts: the particles in
+    the order of a stable sort (ties in index order), and pos its inverse."""
+    per_face = 4**5
+    n = 7 * ENTRY_PART_MIN + 123
+    key = np.random.default_rng(threads).integers(0, 6 * per_face, n)
+    key[: n // 3] = key[0]  # a long run of one key that spans part boundaries
+    perm, pos = entry_order(key, per_face, threads)
+    np.testing.assert_array_equal(perm, np.argsort(key, kind="stable"))
+    np.testing.assert_array_equal(pos[perm], np.arange(n))
 
 
 def test_morton_keys_are_a_bijection_of_the_bins():

@@ -12,7 +12,7 @@ the particles' first flights (FirstFlights: `first_flights` injects the call's p
 in the order of their entry points, on large meshes; NO_FIRST_FLIGHTS: the loop does both itself)."""
 
 import numpy as np
-from numba import njit, prange
+from numba import get_num_threads, njit, prange
 
 from vleo.dsmc.bvh import closest_hit
 from vleo.dsmc.cll import reflect_cll
@@ -31,6 +31,8 @@ N_FIELD = 4
 # first flights (`first_flights`): rays cast per work item, and the most bins per face edge of the ray order
 CAST_BLOCK = 1024
 MAX_BIN_BITS = 8
+# `entry_order`: particles per part at least (below, one thread sorts them: the parts' offsets cost more)
+ENTRY_PART_MIN = 4096
 # hits a slot keeps before adding them to its triangle tallies (`add_hits`): 512 x 48 bytes, within L1
 HIT_BUFFER = 512
 
@@ -226,7 +228,7 @@ def first_flights(p0, p1, work, inj, gas, bvh):
     Four kernels, not one: the same loops in one parallel function ran 11 % slower on one thread and scaled
     1.71x instead of 1.89x on two (icosphere 6, the eighth speed round, docs/speed.md)."""
     pv, st, key, per_face = inject_first_flights(p0, p1, work, inj, gas)
-    perm, pos = entry_order(key, per_face)
+    perm, pos = entry_order(key, per_face, get_num_threads())
     t_cast, tri_cast = cast_in_order(pv, perm, bvh)
     t_first, tri_first = to_particle_order(t_cast, tri_cast, pos)
     return pv, st, t_first, tri_first
@@ -271,22 +273,41 @@ def inject_first_flights(p0, p1, work, inj, gas):
     return pv, st, key, per_face
 
 
-@njit(cache=True)
-def entry_order(key, per_face):
+@njit(cache=True, parallel=True)
+def entry_order(key, per_face, threads):
     """Counting sort of the particles by key (stable): (perm, the particle cast r-th; pos, the place of
-    particle q in the cast order)."""
+    particle q in the cast order).
+
+    One part of the particles per thread: each part counts its keys, the offsets run key by key and, within
+    a key, part by part, and each part places its particles in index order. A stable sort has one answer, so
+    the number of parts (threads) changes nothing but the time; on one thread this is the serial sort."""
     n = key.shape[0]
-    start = np.zeros(6 * per_face + 1, np.int64)
-    for q in range(n):
-        start[key[q] + 1] += 1
-    for k in range(1, start.shape[0]):
-        start[k] += start[k - 1]
+    n_keys = 6 * per_face
+    parts = max(1, min(threads, n // ENTRY_PART_MIN))
+    # np.empty and zeroed in the loop: np.zeros in a parallel function is a loop of its own, handed out an
+    # element at a time under trace_chunk's chunk size of 1 (6 ms for these 25 000 counters)
+    start = np.empty((parts, n_keys), np.int64)
+    for j in prange(parts):
+        row = start[j]
+        for k in range(n_keys):
+            row[k] = 0
+        for q in range(j * n // parts, (j + 1) * n // parts):
+            row[key[q]] += 1
+    run = 0
+    for k in range(n_keys):  # exclusive offsets: key by key, part by part within a key (the stable order)
+        for j in range(parts):
+            c = start[j, k]
+            start[j, k] = run
+            run += c
     perm = np.empty(n, np.int64)
     pos = np.empty(n, np.int64)
-    for q in range(n):
-        pos[q] = start[key[q]]
-        perm[pos[q]] = q
-        start[key[q]] += 1
+    for j in prange(parts):
+        row = start[j]
+        for q in range(j * n // parts, (j + 1) * n // parts):
+            r = row[key[q]]
+            row[key[q]] = r + 1
+            pos[q] = r
+            perm[r] = q
     return perm, pos
 
 
