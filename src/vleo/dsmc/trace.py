@@ -225,8 +225,9 @@ def first_flights(p0, p1, work, inj, gas, bvh):
     triangles (they stay in cache; the traversal's branches repeat). A ray's hit does not depend on when it
     is cast, so every number is the one of casting in index order.
 
-    Four kernels, not one: the same loops in one parallel function ran 11 % slower on one thread and scaled
-    1.71x instead of 1.89x on two (icosphere 6, the eighth speed round, docs/speed.md)."""
+    Four kernels, called in turn: the same loops in one parallel function are no faster (icosphere 6, within the
+    host's noise, ninth speed round; docs/speed.md), nor is one parallel loop of items that each inject, sort and
+    cast a share of the particles (less reuse of the tree between neighbouring rays: 10-17 % slower on one thread)."""
     pv, st, key, per_face = inject_first_flights(p0, p1, work, inj, gas)
     perm, pos = entry_order(key, per_face, get_num_threads())
     t_cast, tri_cast = cast_in_order(pv, perm, bvh)
