@@ -64,18 +64,18 @@ def scaling(name, mesh, n, repeats, surface, threads=(1, 2), spent=None):
         run_dsmc(mesh, atm, surface, 20_000, seed=0, threads=t, bvh=bvh)  # loads the kernels, starts the pool
     wall = {t: np.inf for t in threads}
     cpu = dict(wall)
+    spent = {} if spent is None else spent  # without --phases nothing is timed into it
     phase = collections.defaultdict(lambda: np.inf)  # (kernel, threads): min seconds per run
     for r in range(repeats):
         drags = set()
         for t in threads:
-            if spent is not None:
-                spent.clear()
+            spent.clear()
             c0 = time.process_time()
             res = run_dsmc(mesh, atm, surface, n, seed=r, threads=t, bvh=bvh)
             cpu[t] = min(cpu[t], time.process_time() - c0)
             wall[t] = min(wall[t], res.trace_s)
             drags.add(res.drag_N)
-            for k, v in (spent or {}).items():
+            for k, v in spent.items():
                 phase[k, t] = min(phase[k, t], v)
         if len(drags) != 1:
             raise SystemExit(f"{name}: 1 and 2 threads gave different drags {drags}")
@@ -114,19 +114,21 @@ def pair_slowdown(index, extra, n, repeats):
     env = dict(os.environ, NUMBA_NUM_THREADS="1")
     procs = [subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True, env=env)
              for _ in range(2)]
+    def send(p, value):
+        p.stdin.write(f"{value}\n")
+        p.stdin.flush()
+
     try:
         for p in procs:
             if p.stdout.readline().strip() != "ready":
                 raise SystemExit(f"pair child for mesh {index} did not start")
-            p.stdin.write(f"{n}\n")
+            send(p, n)
         alone, pair = np.inf, np.inf
         for r in range(repeats):
-            procs[0].stdin.write(f"{r}\n")
-            procs[0].stdin.flush()
+            send(procs[0], r)
             alone = min(alone, float(procs[0].stdout.readline()))
             for p in procs:  # both started within microseconds of each other
-                p.stdin.write(f"{r}\n")
-                p.stdin.flush()
+                send(p, r)
             pair = min(pair, max(float(p.stdout.readline()) for p in procs))
     finally:
         for p in procs:
