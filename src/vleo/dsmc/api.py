@@ -285,8 +285,8 @@ def _trace(work, inj, gas, wall, bvh, tallies, field, profile, threads, progress
     old_threads = numba.get_num_threads()
     if threads is not None:
         numba.set_num_threads(int(threads))
-    # hand out work slots one at a time: a thread that the OS pauses does not hold back the others
-    old_chunk = numba.set_parallel_chunksize(1)
+    # the kernels claim their work items one at a time (vleo.dsmc.claim): a thread the host slows down takes
+    # fewer, and no chunk size is needed (numba's OpenMP layer splits a prange statically whatever it is)
     used_threads = numba.get_num_threads()
     edges = np.linspace(0, work.n_per_batch, min(N_CHUNKS, work.n_per_batch) + 1).astype(np.int64)
     bvh_rec = bvh.arrays()
@@ -299,13 +299,12 @@ def _trace(work, inj, gas, wall, bvh, tallies, field, profile, threads, progress
                 first = FirstFlights(*first_flights(p0, p1, work, inj, gas, bvh_rec))
             else:
                 first = NO_FIRST_FLIGHTS
-            trace_chunk(p0, p1, work, inj, gas, wall, bvh_rec, tallies, field, profile, first)
+            trace_chunk(p0, p1, work, inj, gas, wall, bvh_rec, tallies, field, profile, first, used_threads)
             del first  # before the next call's are made: one call's first flights in memory at a time
             if progress:
                 _progress(j + 1, len(edges) - 1, t_trace)
     finally:
         numba.set_num_threads(old_threads)
-        numba.set_parallel_chunksize(old_chunk)
     return time.perf_counter() - t_trace, used_threads
 
 

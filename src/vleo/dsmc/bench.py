@@ -16,6 +16,7 @@ from numba import njit, prange
 from vleo.dsmc._cache import apply_cache_policy
 from vleo.dsmc.api import blas_on_one_thread, run_dsmc
 from vleo.dsmc.bvh import build_bvh, closest_hit
+from vleo.dsmc.claim import claim_next
 from vleo.dsmc.injection import InjectionBox, allocate, face_fluxes, inject_particle
 from vleo.dsmc.records import Injection
 from vleo.dsmc.rng import stream_key
@@ -50,16 +51,25 @@ def _injection_rays(n, seed, inj, c_gas):
 
 
 @njit(cache=True, parallel=True)
-def _cast_all(o, d, bvh):
+def _cast_all(o, d, bvh, parts):
+    """The first hit of each ray, blocks of rays claimed one at a time by `parts` workers (as the DSMC's own
+    kernels: vleo.dsmc.claim)."""
     n = o.shape[0]
     hit = np.empty(n, np.int64)
     block = 4096
-    for j in prange((n + block - 1) // block):
-        stack = np.empty(bvh.stack_size, np.int64)  # scratch per block, not per ray
+    n_blocks = (n + block - 1) // block
+    nxt = np.empty(1, np.int64)
+    nxt[0] = 0
+    for _part in prange(parts):
+        stack = np.empty(bvh.stack_size, np.int64)  # scratch per worker, not per ray
         stack_t = np.empty(bvh.stack_size)
-        for i in range(j * block, min(n, (j + 1) * block)):
-            _, hit[i] = closest_hit(o[i, 0], o[i, 1], o[i, 2], d[i, 0], d[i, 1], d[i, 2], np.inf, -1,
-                                    bvh.nodes, bvh.links, bvh.tris, bvh.order, stack, stack_t)
+        while True:
+            j = claim_next(nxt)
+            if j >= n_blocks:
+                break
+            for i in range(j * block, min(n, (j + 1) * block)):
+                _, hit[i] = closest_hit(o[i, 0], o[i, 1], o[i, 2], d[i, 0], d[i, 1], d[i, 2], np.inf, -1,
+                                        bvh.nodes, bvh.links, bvh.tris, bvh.order, stack, stack_t)
     return hit
 
 
@@ -110,15 +120,13 @@ def bench_mesh(name, mesh, n_particles: int, threads: int, surface: Surface, rep
     o, d = injection_rays(mesh, atm, rays, seed=1)
     old = numba.get_num_threads()
     numba.set_num_threads(threads)
-    old_chunk = numba.set_parallel_chunksize(1)
     try:
-        _cast_all(o[:1000], d[:1000], bvh.arrays())
+        _cast_all(o[:1000], d[:1000], bvh.arrays(), threads)
         t0 = time.perf_counter()
-        own_hit = _cast_all(o, d, bvh.arrays())
+        own_hit = _cast_all(o, d, bvh.arrays(), threads)
         own_s = time.perf_counter() - t0
     finally:
         numba.set_num_threads(old)
-        numba.set_parallel_chunksize(old_chunk)
     embree_s = None
     embree_hit = None
     try:

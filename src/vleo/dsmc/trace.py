@@ -2,19 +2,23 @@
 
 Work is split into a fixed number of slots (independent of the thread count); slot s owns batches
 s, s + S, s + 2S, ... and its own surface and field tallies, and within a batch particles run in index
-order. Every sum therefore happens in the same order for any number of threads.
+order. Every sum therefore happens in the same order for any number of threads. The kernels run one part per
+thread, and each part claims slots (or batches, or blocks of rays) one at a time (claim.py), so which thread runs
+a slot changes only the time.
 
-`trace_chunk(p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, first)` takes its inputs as the
+`trace_chunk(p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, first, parts)` takes its inputs as the
 records of `records.py`: what to trace (Work), the free-stream source (Injection), the species (Gas),
 the wall model (Wall: Maxwell or CLL), the mesh (BvhArrays), and the three tallies it adds into (Tallies: forces,
 moments, heat, statistics, per-triangle; FieldTally: flow-field grid; ProfileTally: drag along the body), and
 the particles' first flights (FirstFlights: `first_flights` injects the call's particles and casts their first rays
-in the order of their entry points, on large meshes; NO_FIRST_FLIGHTS: the loop does both itself)."""
+in the order of their entry points, on large meshes; NO_FIRST_FLIGHTS: the loop does both itself); `parts` is
+the number of threads. `trace_slot` does one slot's share of a call."""
 
 import numpy as np
 from numba import get_num_threads, njit, prange
 
 from vleo.dsmc.bvh import closest_hit
+from vleo.dsmc.claim import claim_next
 from vleo.dsmc.cll import reflect_cll
 from vleo.dsmc.injection import flux_normal_drift, flux_normal_weights, inject_in_cell_w
 from vleo.dsmc.records import WALL_CLL
@@ -229,16 +233,17 @@ def first_flights(p0, p1, work, inj, gas, bvh):
     host's noise; docs/dsmc.md, *Thread scaling, fifth pass*), nor is one parallel loop of items that each inject,
     sort and cast a share of the particles (less reuse of the tree between neighbouring rays: 10-18 % slower on
     one thread)."""
-    pv, st, key, per_face = inject_first_flights(p0, p1, work, inj, gas)
-    perm, pos = entry_order(key, per_face, get_num_threads())
-    t_cast, tri_cast = cast_in_order(pv, perm, bvh)
+    parts = get_num_threads()
+    pv, st, key, per_face = inject_first_flights(p0, p1, work, inj, gas, parts)
+    perm, pos = entry_order(key, per_face, parts)
+    t_cast, tri_cast = cast_in_order(pv, perm, bvh, parts)
     t_first, tri_first = to_particle_order(t_cast, tri_cast, pos)
     return pv, st, t_first, tri_first
 
 
 # error_model="numpy": as trace_chunk (speeds are never zero)
 @njit(cache=True, parallel=True, error_model="numpy")
-def inject_first_flights(p0, p1, work, inj, gas):
+def inject_first_flights(p0, p1, work, inj, gas, parts):
     """`first_flights`' particles injected: (position and velocity (q, 6), stream, entry key, keys per face); the
     key is the box face, then the Morton order of the particle's bin on it."""
     n_b = p1 - p0
@@ -250,28 +255,34 @@ def inject_first_flights(p0, p1, work, inj, gas):
     st = np.empty(n, np.uint64)
     key = np.empty(n, np.int64)
     lo, hi = inj.box_lo, inj.box_hi
-    for b in prange(work.n_batches):
-        for grp in range(inj.grp_species.shape[0]):
-            lo_i = max(p0, inj.grp_offset[grp])
-            hi_i = min(p1, inj.grp_offset[grp + 1])
-            face = inj.grp_face[grp]
-            c = gas.thermal_speeds[inj.grp_species[grp]]
-            glo, ghi = inj.grp_lo[grp], inj.grp_hi[grp]
-            axis = face // 2
-            a1, a2 = (axis + 1) % 3, (axis + 2) % 3
-            a = flux_normal_drift(inj.drift, face, c)
-            w_gauss, w_ray = flux_normal_weights(a)  # once per group, not per particle
-            for i in range(lo_i, hi_i):
-                q = b * n_b + i - p0
-                px, py, pz, vx, vy, vz, state = inject_in_cell_w(glo, ghi, inj.drift, face, c, inj.grp_q0[grp],
-                                                                 inj.grp_q1[grp], a, w_gauss, w_ray,
-                                                                 stream_key(work.seed, b * work.n_per_batch + i))
-                pv[q, 0], pv[q, 1], pv[q, 2], pv[q, 3], pv[q, 4], pv[q, 5] = px, py, pz, vx, vy, vz
-                st[q] = state
-                u1 = px if a1 == 0 else (py if a1 == 1 else pz)
-                u2 = px if a2 == 0 else (py if a2 == 1 else pz)
-                key[q] = face * per_face + _morton(_face_bin(u1, lo[a1], hi[a1], bins),
-                                                   _face_bin(u2, lo[a2], hi[a2], bins), bits)
+    nxt = np.empty(1, np.int64)  # the next batch to claim (claim.py: no static split of the batches)
+    nxt[0] = 0
+    for _part in prange(parts):
+        while True:
+            b = claim_next(nxt)
+            if b >= work.n_batches:
+                break
+            for grp in range(inj.grp_species.shape[0]):
+                lo_i = max(p0, inj.grp_offset[grp])
+                hi_i = min(p1, inj.grp_offset[grp + 1])
+                face = inj.grp_face[grp]
+                c = gas.thermal_speeds[inj.grp_species[grp]]
+                glo, ghi = inj.grp_lo[grp], inj.grp_hi[grp]
+                axis = face // 2
+                a1, a2 = (axis + 1) % 3, (axis + 2) % 3
+                a = flux_normal_drift(inj.drift, face, c)
+                w_gauss, w_ray = flux_normal_weights(a)  # once per group, not per particle
+                for i in range(lo_i, hi_i):
+                    q = b * n_b + i - p0
+                    px, py, pz, vx, vy, vz, state = inject_in_cell_w(glo, ghi, inj.drift, face, c, inj.grp_q0[grp],
+                                                                     inj.grp_q1[grp], a, w_gauss, w_ray,
+                                                                     stream_key(work.seed, b * work.n_per_batch + i))
+                    pv[q, 0], pv[q, 1], pv[q, 2], pv[q, 3], pv[q, 4], pv[q, 5] = px, py, pz, vx, vy, vz
+                    st[q] = state
+                    u1 = px if a1 == 0 else (py if a1 == 1 else pz)
+                    u2 = px if a2 == 0 else (py if a2 == 1 else pz)
+                    key[q] = face * per_face + _morton(_face_bin(u1, lo[a1], hi[a1], bins),
+                                                       _face_bin(u2, lo[a2], hi[a2], bins), bits)
     return pv, st, key, per_face
 
 
@@ -286,8 +297,8 @@ def entry_order(key, per_face, threads):
     n = key.shape[0]
     n_keys = 6 * per_face
     parts = max(1, min(threads, n // ENTRY_PART_MIN))
-    # np.empty and zeroed in the loop: np.zeros in a parallel function is a loop of its own, handed out an
-    # element at a time under trace_chunk's chunk size of 1 (6 ms for these 25 000 counters)
+    # np.empty and zeroed in the loop: np.zeros in a parallel function is a parallel loop of its own (under a
+    # chunk size of 1, as the kernels once ran, it took 6 ms for these 25 000 counters)
     start = np.empty((parts, n_keys), np.int64)
     for j in prange(parts):
         row = start[j]
@@ -314,7 +325,7 @@ def entry_order(key, per_face, threads):
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def cast_in_order(pv, perm, bvh):
+def cast_in_order(pv, perm, bvh, parts):
     """The first rays of particles perm[0], perm[1], ... (positions and velocities `pv`), in that order, in blocks
     of CAST_BLOCK per work item: (t, triangle) in cast order, each block's stored by its own thread (written
     straight to particle order, two threads' scattered writes would share cache lines and pass them back and
@@ -322,23 +333,30 @@ def cast_in_order(pv, perm, bvh):
     n = pv.shape[0]
     t_cast = np.empty(n)
     tri_cast = np.empty(n, np.int64)
-    for blk in prange((n + CAST_BLOCK - 1) // CAST_BLOCK):
-        r0, r1 = blk * CAST_BLOCK, min(n, (blk + 1) * CAST_BLOCK)
-        # the block's rays gathered first: independent loads the core overlaps (read inside the cast loop,
-        # each would be a cache miss on the traversal's path)
-        rays = np.empty((r1 - r0, 6))
-        for r in range(r0, r1):
-            q = perm[r]
-            _, _, dx, dy, dz = flight_direction(pv[q, 3], pv[q, 4], pv[q, 5])
-            rays[r - r0, 0], rays[r - r0, 1], rays[r - r0, 2] = pv[q, 0], pv[q, 1], pv[q, 2]
-            rays[r - r0, 3], rays[r - r0, 4], rays[r - r0, 5] = dx, dy, dz
+    n_blocks = (n + CAST_BLOCK - 1) // CAST_BLOCK
+    nxt = np.empty(1, np.int64)  # the next block to claim (claim.py: no static split of the blocks)
+    nxt[0] = 0
+    for _part in prange(parts):
+        rays = np.empty((CAST_BLOCK, 6))
         stack = np.empty(bvh.stack_size, np.int64)
         stack_t = np.empty(bvh.stack_size)
-        for r in range(r0, r1):
-            k = r - r0
-            t_cast[r], tri_cast[r] = closest_hit(rays[k, 0], rays[k, 1], rays[k, 2], rays[k, 3], rays[k, 4],
-                                                 rays[k, 5], np.inf, -1, bvh.nodes, bvh.links, bvh.tris, bvh.order,
-                                                 stack, stack_t)
+        while True:
+            blk = claim_next(nxt)
+            if blk >= n_blocks:
+                break
+            r0, r1 = blk * CAST_BLOCK, min(n, (blk + 1) * CAST_BLOCK)
+            # the block's rays gathered first: independent loads the core overlaps (read inside the cast loop,
+            # each would be a cache miss on the traversal's path)
+            for r in range(r0, r1):
+                q = perm[r]
+                _, _, dx, dy, dz = flight_direction(pv[q, 3], pv[q, 4], pv[q, 5])
+                rays[r - r0, 0], rays[r - r0, 1], rays[r - r0, 2] = pv[q, 0], pv[q, 1], pv[q, 2]
+                rays[r - r0, 3], rays[r - r0, 4], rays[r - r0, 5] = dx, dy, dz
+            for r in range(r0, r1):
+                k = r - r0
+                t_cast[r], tri_cast[r] = closest_hit(rays[k, 0], rays[k, 1], rays[k, 2], rays[k, 3], rays[k, 4],
+                                                     rays[k, 5], np.inf, -1, bvh.nodes, bvh.links, bvh.tris,
+                                                     bvh.order, stack, stack_t)
     return t_cast, tri_cast
 
 
@@ -356,12 +374,12 @@ def to_particle_order(t_cast, tri_cast, pos):
 
 
 # error_model="numpy": no Python zero-division checks in the hot loop (speeds are never zero)
-@njit(cache=True, parallel=True, error_model="numpy")
-def trace_chunk(p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, first):
-    """Trace particles p0..p1-1 of every batch (particle p of batch b has id b * n_per_batch + p) on from
-    their first flights `first` (records.FirstFlights of `first_flights(p0, p1, ...)`), or, given
-    records.NO_FIRST_FLIGHTS, inject them and cast their first rays in index order here (the same numbers);
-    the other arguments are the records of records.py."""
+@njit(cache=True, error_model="numpy")
+def trace_slot(s, p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, first, stack, stack_t, hb_tri,
+               hb_val):
+    """Slot s's share of a `trace_chunk` call: particles p0..p1-1 of its batches s, s + S, ..., in index order,
+    into its own rows of the tallies. stack, stack_t: the traversal's scratch; hb_tri, hb_val: the hit buffer
+    (empty on return). `trace_chunk` is the loop that claims the slots and calls this."""
     n_groups = inj.grp_species.shape[0]
     n_per_batch, n_batches, n_slots = work.n_per_batch, work.n_batches, work.n_slots
     ref_point = tallies.ref_point
@@ -373,136 +391,153 @@ def trace_chunk(p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, firs
     s_tri, s_field, b_prof, s_grp = tallies.tri, field.grid, profile.drag, tallies.grp
     u0, u1, u2 = profile.flow_dir[0], profile.flow_dir[1], profile.flow_dir[2]
     given_first = first.t.shape[0] > 0  # else (NO_FIRST_FLIGHTS) inject and cast the first rays here
-    for s in prange(n_slots):
+    tri_t = s_tri[s]
+    nb = 0
+    fld = s_field[s]
+    grp_t = s_grp[s]
+    for b in range(s, n_batches, n_slots):
+        mx = my = mz = 0.0
+        heat = 0.0
+        # per-batch counters live in registers: rows of the statistics of other slots share cache lines
+        n_hitp = n_multi = n_hits = n_cap = n_leak = n_exit = max_hits = n_rays = 0
+        dev = b_speed_dev[b]
+        for grp in range(n_groups):
+            lo_i = max(p0, inj.grp_offset[grp])
+            hi_i = min(p1, inj.grp_offset[grp + 1])
+            if lo_i >= hi_i:
+                continue
+            k = inj.grp_species[grp]
+            face = inj.grp_face[grp]
+            c = gas.thermal_speeds[k]
+            cw = wall.thermal_speeds[k]
+            m = gas.masses[k]
+            wgt = inj.grp_weight[grp]
+            glo, ghi = inj.grp_lo[grp], inj.grp_hi[grp]  # the face (or face cell) the group starts on
+            a = flux_normal_drift(inj.drift, face, c)
+            w_gauss, w_ray = flux_normal_weights(a)
+            fx = fy = fz = 0.0
+            d_sum = d_sq = 0.0  # the group's per-particle drag contributions: sum and sum of squares
+            g_hits = 0
+            for i in range(lo_i, hi_i):
+                if given_first:  # injected, and its first ray cast, by first_flights
+                    q = b * (p1 - p0) + i - p0
+                    px, py, pz = first.pv[q, 0], first.pv[q, 1], first.pv[q, 2]
+                    vx, vy, vz = first.pv[q, 3], first.pv[q, 4], first.pv[q, 5]
+                    state = first.state[q]
+                else:
+                    q = 0
+                    px, py, pz, vx, vy, vz, state = inject_in_cell_w(glo, ghi, inj.drift, face, c,
+                                                                     inj.grp_q0[grp], inj.grp_q1[grp], a,
+                                                                     w_gauss, w_ray,
+                                                                     stream_key(work.seed, b * n_per_batch + i))
+                skip = -1
+                hits = 0
+                pd = 0.0
+                while True:
+                    if work.convex and hits > 0 and not field.on:
+                        n_exit += 1  # leaving a convex body, with no flow field to track it through
+                        break
+                    v2s, speed, dx, dy, dz = flight_direction(vx, vy, vz)
+                    if work.convex and hits > 0:
+                        tri = -1  # leaving a convex body: no further hit is possible
+                        t = np.inf
+                    elif given_first and hits == 0:  # cast by first_flights
+                        t, tri = first.t[q], first.tri[q]
+                        n_rays += 1
+                    else:
+                        t, tri = closest_hit(px, py, pz, dx, dy, dz, np.inf, skip,
+                                             bvh.nodes, bvh.links, bvh.tris, bvh.order, stack, stack_t)
+                        n_rays += 1
+                    if tri < 0:
+                        if field.on:
+                            te = _box_exit(px, py, pz, dx, dy, dz, inj.box_lo, inj.box_hi)
+                            field_segment(px, py, pz, dx, dy, dz, te, wgt / speed, vx, vy, vz, fld, field)
+                        n_exit += 1
+                        break
+                    if field.on:
+                        field_segment(px, py, pz, dx, dy, dz, t, wgt / speed, vx, vy, vz, fld, field)
+                    nx, ny, nz = bvh.normal[tri, 0], bvh.normal[tri, 1], bvh.normal[tri, 2]
+                    if dx * nx + dy * ny + dz * nz >= 0.0:
+                        n_leak += 1  # reached a triangle from behind: inside the body
+                        break
+                    hx, hy, hz = px + t * dx, py + t * dy, pz + t * dz
+                    if wall.model == WALL_CLL:
+                        rx, ry, rz, state = reflect_cll(vx, vy, vz, nx, ny, nz, wall.alpha_n, wall.sigma_t, cw,
+                                                        state)
+                    else:
+                        rx, ry, rz, state = reflect(vx, vy, vz, nx, ny, nz, wall.g, wall.alpha_t, cw, state)
+                    r2s = rx * rx + ry * ry + rz * rz
+                    dev = max(dev, abs(np.sqrt(r2s / v2s) - 1.0))
+                    if work.rb_wall:  # tally the expected re-emission; the particle flies on with r
+                        ex, ey, ez, e2 = expected_reflection(vx, vy, vz, v2s, nx, ny, nz, wall.g, wall.alpha_t,
+                                                             cw)
+                        jx, jy, jz, e = wall_impulse(wgt, m, vx, vy, vz, v2s, ex, ey, ez, e2)
+                    else:
+                        jx, jy, jz, e = wall_impulse(wgt, m, vx, vy, vz, v2s, rx, ry, rz, r2s)
+                    pd += jx * u0 + jy * u1 + jz * u2
+                    fx += jx
+                    fy += jy
+                    fz += jz
+                    dmx, dmy, dmz = moment_about(ref_point, hx, hy, hz, jx, jy, jz)
+                    mx += dmx
+                    my += dmy
+                    mz += dmz
+                    heat += e
+                    buffer_hit(hb_tri, hb_val, nb, tri, jx, jy, jz, e, wgt)
+                    nb += 1
+                    if nb == HIT_BUFFER:
+                        add_hits(tri_t, hb_tri, hb_val, nb)
+                        nb = 0
+                    tally_profile(b_prof, profile, b, hx, hy, hz, jx, jy, jz)
+                    hits += 1
+                    n_hits += 1
+                    if hits >= work.max_reflections:
+                        n_cap += 1
+                        break
+                    # leave from the hit point, nudged off the wall, never re-testing this triangle
+                    px, py, pz = hx + work.nudge * nx, hy + work.nudge * ny, hz + work.nudge * nz
+                    vx, vy, vz = rx, ry, rz
+                    skip = tri
+                if hits > 0:
+                    n_hitp += 1
+                    if hits > 1:
+                        n_multi += 1
+                    max_hits = max(max_hits, hits)
+                    d_sum += pd
+                    d_sq += pd * pd
+                    g_hits += hits
+            grp_t[grp, 0] += d_sum
+            grp_t[grp, 1] += d_sq
+            grp_t[grp, 2] += g_hits
+            b_force[b, k, 0] += fx
+            b_force[b, k, 1] += fy
+            b_force[b, k, 2] += fz
+        b_moment[b, 0] += mx
+        b_moment[b, 1] += my
+        b_moment[b, 2] += mz
+        b_heat[b] += heat
+        store_batch_stats(b_stats, b, n_hitp, n_multi, n_hits, n_cap, n_leak, n_exit, max_hits, n_rays)
+        b_speed_dev[b] = dev
+    add_hits(tri_t, hb_tri, hb_val, nb)
+
+
+# error_model="numpy": no Python zero-division checks in the hot loop (speeds are never zero)
+@njit(cache=True, parallel=True, error_model="numpy")
+def trace_chunk(p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, first, parts):
+    """Trace particles p0..p1-1 of every batch (particle p of batch b has id b * n_per_batch + p) on from
+    their first flights `first` (records.FirstFlights of `first_flights(p0, p1, ...)`), or, given
+    records.NO_FIRST_FLIGHTS, inject them and cast their first rays in index order here (the same numbers);
+    the other arguments are the records of records.py."""
+    nxt = np.empty(1, np.int64)  # the next slot to claim (claim.py: no static split of the slots)
+    nxt[0] = 0
+    for _part in prange(parts):
         stack = np.empty(bvh.stack_size, np.int64)
         stack_t = np.empty(bvh.stack_size)
-        tri_t = s_tri[s]
         hb_tri = np.empty(HIT_BUFFER, np.int64)
         hb_val = np.empty((HIT_BUFFER, N_TRI))
-        nb = 0
-        fld = s_field[s]
-        grp_t = s_grp[s]
-        for b in range(s, n_batches, n_slots):
-            mx = my = mz = 0.0
-            heat = 0.0
-            # per-batch counters live in registers: rows of the statistics of other slots share cache lines
-            n_hitp = n_multi = n_hits = n_cap = n_leak = n_exit = max_hits = n_rays = 0
-            dev = b_speed_dev[b]
-            for grp in range(n_groups):
-                lo_i = max(p0, inj.grp_offset[grp])
-                hi_i = min(p1, inj.grp_offset[grp + 1])
-                if lo_i >= hi_i:
-                    continue
-                k = inj.grp_species[grp]
-                face = inj.grp_face[grp]
-                c = gas.thermal_speeds[k]
-                cw = wall.thermal_speeds[k]
-                m = gas.masses[k]
-                wgt = inj.grp_weight[grp]
-                glo, ghi = inj.grp_lo[grp], inj.grp_hi[grp]  # the face (or face cell) the group starts on
-                a = flux_normal_drift(inj.drift, face, c)
-                w_gauss, w_ray = flux_normal_weights(a)
-                fx = fy = fz = 0.0
-                d_sum = d_sq = 0.0  # the group's per-particle drag contributions: sum and sum of squares
-                g_hits = 0
-                for i in range(lo_i, hi_i):
-                    if given_first:  # injected, and its first ray cast, by first_flights
-                        q = b * (p1 - p0) + i - p0
-                        px, py, pz = first.pv[q, 0], first.pv[q, 1], first.pv[q, 2]
-                        vx, vy, vz = first.pv[q, 3], first.pv[q, 4], first.pv[q, 5]
-                        state = first.state[q]
-                    else:
-                        q = 0
-                        px, py, pz, vx, vy, vz, state = inject_in_cell_w(glo, ghi, inj.drift, face, c,
-                                                                         inj.grp_q0[grp], inj.grp_q1[grp], a,
-                                                                         w_gauss, w_ray,
-                                                                         stream_key(work.seed, b * n_per_batch + i))
-                    skip = -1
-                    hits = 0
-                    pd = 0.0
-                    while True:
-                        if work.convex and hits > 0 and not field.on:
-                            n_exit += 1  # leaving a convex body, with no flow field to track it through
-                            break
-                        v2s, speed, dx, dy, dz = flight_direction(vx, vy, vz)
-                        if work.convex and hits > 0:
-                            tri = -1  # leaving a convex body: no further hit is possible
-                            t = np.inf
-                        elif given_first and hits == 0:  # cast by first_flights
-                            t, tri = first.t[q], first.tri[q]
-                            n_rays += 1
-                        else:
-                            t, tri = closest_hit(px, py, pz, dx, dy, dz, np.inf, skip,
-                                                 bvh.nodes, bvh.links, bvh.tris, bvh.order, stack, stack_t)
-                            n_rays += 1
-                        if tri < 0:
-                            if field.on:
-                                te = _box_exit(px, py, pz, dx, dy, dz, inj.box_lo, inj.box_hi)
-                                field_segment(px, py, pz, dx, dy, dz, te, wgt / speed, vx, vy, vz, fld, field)
-                            n_exit += 1
-                            break
-                        if field.on:
-                            field_segment(px, py, pz, dx, dy, dz, t, wgt / speed, vx, vy, vz, fld, field)
-                        nx, ny, nz = bvh.normal[tri, 0], bvh.normal[tri, 1], bvh.normal[tri, 2]
-                        if dx * nx + dy * ny + dz * nz >= 0.0:
-                            n_leak += 1  # reached a triangle from behind: inside the body
-                            break
-                        hx, hy, hz = px + t * dx, py + t * dy, pz + t * dz
-                        if wall.model == WALL_CLL:
-                            rx, ry, rz, state = reflect_cll(vx, vy, vz, nx, ny, nz, wall.alpha_n, wall.sigma_t, cw,
-                                                            state)
-                        else:
-                            rx, ry, rz, state = reflect(vx, vy, vz, nx, ny, nz, wall.g, wall.alpha_t, cw, state)
-                        r2s = rx * rx + ry * ry + rz * rz
-                        dev = max(dev, abs(np.sqrt(r2s / v2s) - 1.0))
-                        if work.rb_wall:  # tally the expected re-emission; the particle flies on with r
-                            ex, ey, ez, e2 = expected_reflection(vx, vy, vz, v2s, nx, ny, nz, wall.g, wall.alpha_t,
-                                                                 cw)
-                            jx, jy, jz, e = wall_impulse(wgt, m, vx, vy, vz, v2s, ex, ey, ez, e2)
-                        else:
-                            jx, jy, jz, e = wall_impulse(wgt, m, vx, vy, vz, v2s, rx, ry, rz, r2s)
-                        pd += jx * u0 + jy * u1 + jz * u2
-                        fx += jx
-                        fy += jy
-                        fz += jz
-                        dmx, dmy, dmz = moment_about(ref_point, hx, hy, hz, jx, jy, jz)
-                        mx += dmx
-                        my += dmy
-                        mz += dmz
-                        heat += e
-                        buffer_hit(hb_tri, hb_val, nb, tri, jx, jy, jz, e, wgt)
-                        nb += 1
-                        if nb == HIT_BUFFER:
-                            add_hits(tri_t, hb_tri, hb_val, nb)
-                            nb = 0
-                        tally_profile(b_prof, profile, b, hx, hy, hz, jx, jy, jz)
-                        hits += 1
-                        n_hits += 1
-                        if hits >= work.max_reflections:
-                            n_cap += 1
-                            break
-                        # leave from the hit point, nudged off the wall, never re-testing this triangle
-                        px, py, pz = hx + work.nudge * nx, hy + work.nudge * ny, hz + work.nudge * nz
-                        vx, vy, vz = rx, ry, rz
-                        skip = tri
-                    if hits > 0:
-                        n_hitp += 1
-                        if hits > 1:
-                            n_multi += 1
-                        max_hits = max(max_hits, hits)
-                        d_sum += pd
-                        d_sq += pd * pd
-                        g_hits += hits
-                grp_t[grp, 0] += d_sum
-                grp_t[grp, 1] += d_sq
-                grp_t[grp, 2] += g_hits
-                b_force[b, k, 0] += fx
-                b_force[b, k, 1] += fy
-                b_force[b, k, 2] += fz
-            b_moment[b, 0] += mx
-            b_moment[b, 1] += my
-            b_moment[b, 2] += mz
-            b_heat[b] += heat
-            store_batch_stats(b_stats, b, n_hitp, n_multi, n_hits, n_cap, n_leak, n_exit, max_hits, n_rays)
-            b_speed_dev[b] = dev
-        add_hits(tri_t, hb_tri, hb_val, nb)
+        while True:
+            s = claim_next(nxt)
+            if s >= work.n_slots:
+                break
+            trace_slot(s, p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, first, stack, stack_t, hb_tri,
+                       hb_val)
