@@ -94,8 +94,17 @@ def test_the_entry_order_is_the_stable_sort_for_any_number_of_parts(threads):
 
 def test_morton_keys_are_a_bijection_of_the_bins():
     for bits in (1, 3, MAX_BIN_BITS):
-        keys = {_morton(i, j, bits) for i in range(1 << bits) for j in range(1 << bits)}
+        keys = {_morton(i, j) for i in range(1 << bits) for j in range(1 << bits)}
         assert keys == set(range(4**bits))
+
+
+def test_morton_keys_interleave_the_bits_of_the_two_bins():
+    # the definition, bit by bit: bit b of i at 2b, bit b of j at 2b + 1 (the largest grid: every i, every 7th j)
+    bits = MAX_BIN_BITS
+    for i in range(1 << bits):
+        for j in range(0, 1 << bits, 7):
+            want = sum(((i >> b) & 1) << (2 * b) | ((j >> b) & 1) << (2 * b + 1) for b in range(bits))
+            assert _morton(i, j) == want, (i, j)
 
 
 def test_bins_hold_about_eight_rays_each_and_never_exceed_the_cap():
