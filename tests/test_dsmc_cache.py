@@ -3,6 +3,7 @@ other process holds it; a fresh one is left alone; a process that finds the cach
 keeps its hands off and compiles in memory."""
 
 import importlib.util
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -88,3 +89,12 @@ def test_policy_turns_the_disk_cache_off_only_when_told(tmp_path):
     mod._use_disk_cache = False
     mod.apply_cache_policy(kernels)
     assert isinstance(kernels.f._cache, NullCache) and kernels.f(1) == 2
+
+
+def test_every_module_that_defines_kernels_is_in_the_hash():
+    # a kernel inlines njit functions and intrinsics from other files, which numba's own cache check does not
+    # see: a module left out of the hash keeps serving kernels compiled from its old code
+    here = Path(real.__file__).parent
+    defines = {p.name for p in here.glob("*.py") if re.search(r"^@(njit|intrinsic)\b", p.read_text(), re.M)}
+    assert "trace.py" in defines and "claim.py" in defines
+    assert defines <= set(real._KERNELS), sorted(defines - set(real._KERNELS))

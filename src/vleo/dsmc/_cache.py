@@ -26,8 +26,9 @@ from pathlib import Path
 _HERE = Path(__file__).parent
 _CACHE = _HERE / "__pycache__"
 _STAMP = _CACHE / "kernels.sha256"
-_KERNELS = ("rng.py", "records.py", "simd.py", "bvh.py", "injection.py", "wall.py", "cll.py", "trace.py",
-            "bench.py")
+# every module whose code a cached kernel compiles in (njit functions, intrinsics, the records' field types)
+_KERNELS = ("rng.py", "records.py", "simd.py", "claim.py", "bvh.py", "injection.py", "wall.py", "cll.py",
+            "trace.py", "bench.py")
 
 _lock_file = None  # open for the life of the process: its shared lock marks the cache as in use
 _use_disk_cache: bool | None = None  # decided once per process
