@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from numba import get_num_threads, njit, prange
 
-from vleo.dsmc.claim import claim_next
+from vleo.dsmc.claim import claim_next, new_counter
 
 
 @njit(parallel=True)
@@ -17,8 +17,7 @@ def _claim_all(n_items):
     owner = np.full(n_items, -1, np.int64)
     times = np.zeros(n_items, np.int64)
     per_part = np.zeros(parts, np.int64)
-    nxt = np.empty(1, np.int64)
-    nxt[0] = 0
+    nxt = new_counter()
     for part in prange(parts):
         while True:
             i = claim_next(nxt)

@@ -16,7 +16,7 @@ from numba import njit, prange
 from vleo.dsmc._cache import apply_cache_policy
 from vleo.dsmc.api import blas_on_one_thread, run_dsmc
 from vleo.dsmc.bvh import build_bvh, closest_hit
-from vleo.dsmc.claim import claim_next
+from vleo.dsmc.claim import claim_next, new_counter
 from vleo.dsmc.injection import InjectionBox, allocate, face_fluxes, inject_particle
 from vleo.dsmc.records import Injection
 from vleo.dsmc.rng import stream_key
@@ -58,8 +58,7 @@ def _cast_all(o, d, bvh, parts):
     hit = np.empty(n, np.int64)
     block = 4096
     n_blocks = (n + block - 1) // block
-    nxt = np.empty(1, np.int64)
-    nxt[0] = 0
+    nxt = new_counter()
     for _part in prange(parts):
         stack = np.empty(bvh.stack_size, np.int64)  # scratch per worker, not per ray
         stack_t = np.empty(bvh.stack_size)

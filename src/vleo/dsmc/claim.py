@@ -12,8 +12,9 @@ The kernels therefore run `prange` over one part per thread. Each part claims th
 until none is left, so a faster thread takes more items. Every item writes only its own outputs, so which thread
 runs an item changes no number."""
 
+import numpy as np
 from llvmlite import ir
-from numba import types
+from numba import njit, types
 from numba.core import cgutils
 from numba.extending import intrinsic
 
@@ -32,3 +33,12 @@ def claim_next(typingctx, counter):
         return builder.atomic_rmw("add", ary.data, ir.Constant(ir.IntType(64), 1), "monotonic")
 
     return sig, codegen
+
+
+@njit(cache=True, inline="always")
+def new_counter():
+    """A counter for `claim_next`, at item 0. np.empty and a store, not np.zeros: in a parallel function np.zeros
+    is a parallel loop of its own (docs/dsmc.md, *Thread scaling, fifth pass*)."""
+    counter = np.empty(1, np.int64)
+    counter[0] = 0
+    return counter

@@ -18,7 +18,7 @@ import numpy as np
 from numba import get_num_threads, njit, prange
 
 from vleo.dsmc.bvh import closest_hit
-from vleo.dsmc.claim import claim_next
+from vleo.dsmc.claim import claim_next, new_counter
 from vleo.dsmc.cll import reflect_cll
 from vleo.dsmc.injection import flux_normal_drift, flux_normal_weights, inject_in_cell_w
 from vleo.dsmc.records import WALL_CLL
@@ -263,8 +263,7 @@ def inject_first_flights(p0, p1, work, inj, gas, parts):
     st = np.empty(n, np.uint64)
     key = np.empty(n, np.int64)
     lo, hi = inj.box_lo, inj.box_hi
-    nxt = np.empty(1, np.int64)  # the next batch to claim (claim.py: no static split of the batches)
-    nxt[0] = 0
+    nxt = new_counter()  # the next batch to claim (claim.py: no static split of the batches)
     for _part in prange(parts):
         while True:
             b = claim_next(nxt)
@@ -342,8 +341,7 @@ def cast_in_order(pv, perm, bvh, parts):
     t_cast = np.empty(n)
     tri_cast = np.empty(n, np.int64)
     n_blocks = (n + CAST_BLOCK - 1) // CAST_BLOCK
-    nxt = np.empty(1, np.int64)  # the next block to claim (claim.py: no static split of the blocks)
-    nxt[0] = 0
+    nxt = new_counter()  # the next block to claim (claim.py: no static split of the blocks)
     for _part in prange(parts):
         rays = np.empty((CAST_BLOCK, 6))
         stack = np.empty(bvh.stack_size, np.int64)
@@ -542,8 +540,7 @@ def trace_chunk(p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, firs
     their first flights `first` (records.FirstFlights of `first_flights(p0, p1, ...)`), or, given
     records.NO_FIRST_FLIGHTS, inject them and cast their first rays in index order here (the same numbers);
     the other arguments are the records of records.py."""
-    nxt = np.empty(1, np.int64)  # the next slot to claim (claim.py: no static split of the slots)
-    nxt[0] = 0
+    nxt = new_counter()  # the next slot to claim (claim.py: no static split of the slots)
     for _part in prange(parts):
         stack = np.empty(bvh.stack_size, np.int64)
         stack_t = np.empty(bvh.stack_size)
