@@ -183,3 +183,39 @@ def test_the_mesh_steps_record_the_dsmc_convex_test_for_exactly_those_bytes(tmp_
     assert read_dsmc_mesh(stl).hull_convex is None  # ...and dropped when the STL is another one
     side.write_text("{not json")
     assert read_dsmc_mesh(stl).hull_convex is None
+
+
+def test_the_trimesh_readers_take_the_recorded_convex_test_too(tmp_path):
+    """load_mesh (the aero steps' reader) and the decay's reader keep the recorded flag in trimesh's cache of
+    the mesh, so is_convex skips qhull; only while the hash matches, and never once the mesh is changed."""
+    from vleo.geometry.meshinfo import write_body
+    from vleo.orbit.table import _load_mesh
+
+    stl = tmp_path / "ring2.stl"
+    info = write_body(_bodies()["ring2"], stl, {"body": "ring2"})
+    assert info["hull_convex"] is False
+    side = stl.with_suffix(".json")
+    facts = json.loads(side.read_text())
+    facts["hull_convex"] = True  # a wrong flag, to see that it is the one taken
+    side.write_text(json.dumps(facts))
+    for read in (load_mesh, _load_mesh):
+        mesh = read(stl)
+        assert is_convex(mesh) is True
+        mesh.vertices = mesh.vertices * 1.0001  # a changed mesh: trimesh drops the flag, the hull decides
+        assert is_convex(mesh) is False
+    stl.write_bytes(trimesh.exchange.stl.export_stl(_bodies()["reference"]))  # other bytes: the flag is ignored
+    assert is_convex(load_mesh(stl)) is True and is_convex(_load_mesh(stl)) is True
+    facts["hull_convex"] = False
+    side.write_text(json.dumps(facts))
+    assert is_convex(load_mesh(stl)) is True
+
+
+def test_a_worked_out_convex_test_is_kept_until_the_mesh_changes():
+    sphere = trimesh.creation.icosphere(subdivisions=2, radius=0.1)
+    assert is_convex(sphere) is True
+    sphere._cache.cache.pop("convex_hull", None)  # the hull itself gone: the kept answer must not need it
+    assert is_convex(sphere) is True and "convex_hull" not in sphere._cache.cache
+    v = sphere.vertices.copy()
+    v[0] *= 0.5  # one vertex pushed halfway in: a dent
+    sphere.vertices = v
+    assert is_convex(sphere) is False

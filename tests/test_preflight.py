@@ -328,6 +328,33 @@ def test_slice_areas_chunks_agree_with_one_pass(monkeypatch):
     np.testing.assert_allclose(tally.slice_areas(mesh, [0, 0, 1.0], edges), one, rtol=1e-12, atol=1e-15)
 
 
+def test_slice_areas_are_the_piecewise_quadratics_evaluated_everywhere():
+    # slice_areas fills the triangles x edges matrix from 0/1 rows and the few pieces between s_a and s_c: the
+    # same matrix, hence the same areas bit for bit, as evaluating the piecewise quadratic at every plane
+    from vleo.dsmc import tally
+    from vleo.geometry.build import ring_body
+
+    def dense(mesh, u, edges):
+        s = np.sort(mesh.triangles @ u, axis=1)
+        span = edges[-1] - edges[0]
+        flat = s[:, 2] - s[:, 0] <= 1e-12 * span
+        out = np.bincount(np.clip(np.searchsorted(edges, s[flat, 0], side="right") - 1, 0, len(edges) - 2),
+                          mesh.area_faces[flat], len(edges) - 1)
+        sa, sb, sc, x = s[~flat, 0:1], s[~flat, 1:2], s[~flat, 2:3], edges[None, :]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            lower = np.where(sb > sa, (x - sa) ** 2 / ((sb - sa) * (sc - sa)), 1.0)
+            upper = np.where(sc > sb, 1.0 - (sc - x) ** 2 / ((sc - sa) * (sc - sb)), 1.0)
+        frac = np.clip(np.where(x <= sa, 0.0, np.where(x >= sc, 1.0, np.where(x < sb, lower, upper))), 0.0, 1.0)
+        return out + np.diff(mesh.area_faces[~flat] @ frac)
+
+    for mesh in (ring_body(1)[0], trimesh.creation.capsule(0.5, 0.1, count=[24, 24])):
+        for u in (np.array([1.0, 0.0, 0.0]), np.array([np.cos(0.07), np.sin(0.07), 0.0]), np.array([0.0, 0.0, 1.0])):
+            proj = mesh.vertices @ u
+            for bins in (1, 7, 50):
+                edges = np.linspace(0.0, proj.max() - proj.min(), bins + 1) + proj.min()
+                assert np.array_equal(tally.slice_areas(mesh, u, edges), dense(mesh, u, edges))
+
+
 def test_mesh_that_would_not_fit_is_refused(stl, tmp_path, capsys, monkeypatch, no_work):
     from vleo.dsmc import mesh as dmesh
 

@@ -51,6 +51,18 @@ def test_exact_is_panel_loads(model, cylinder):
     assert model.convex
 
 
+def test_drag_of_a_table_is_the_sum_over_the_tables_own_interpolation(model):
+    # _drag reuses one stencil over a body's incidences for all its node tables: the same numbers, bit for bit,
+    # as interpolating each table afresh (WallTable.evaluate), on the study's grid and on a coarser one
+    from vleo.aero.kernel import wall_table
+
+    for n_grid in (None, 65):
+        tab = wall_table(ATM, WALL) if n_grid is None else wall_table(ATM, WALL, n_grid=n_grid)
+        p, tau, _ = tab.evaluate(model._gamma)
+        g = model._gamma
+        assert model._drag(tab) == float(np.sum(model._area * (p * g + tau * (1.0 - g * g))))
+
+
 def test_interpolation_against_exact_on_msis(model):
     atms = _msis_atmospheres()
     fast = model.cda_m2_many(atms)

@@ -131,20 +131,29 @@ class WallTable:
 
     def evaluate(self, gamma):
         """(pressure, shear, heat) per unit area at each gamma (cubic Lagrange on the uniform grid)."""
-        gamma = np.clip(np.asarray(gamma, dtype=float), -1.0, 1.0)
-        n = len(self.gamma)
-        h = 2.0 / (n - 1)
-        pos = (gamma + 1.0) / h
-        i = np.clip(np.floor(pos).astype(np.int64), 1, n - 3)
-        t = pos - i  # in [-1, 2] at the clipped ends, [0, 1) inside
-        w0 = -t * (t - 1.0) * (t - 2.0) / 6.0
-        w1 = (t + 1.0) * (t - 1.0) * (t - 2.0) / 2.0
-        w2 = -(t + 1.0) * t * (t - 2.0) / 2.0
-        w3 = (t + 1.0) * t * (t - 1.0) / 6.0
-        out = []
-        for tab in (self.pressure_Pa, self.shear_Pa, self.heat_W_m2):
-            out.append(w0 * tab[i - 1] + w1 * tab[i] + w2 * tab[i + 1] + w3 * tab[i + 2])
-        return tuple(out)
+        i, _, w = lagrange_stencil(gamma, len(self.gamma))
+        return tuple(interpolate(tab, i, w) for tab in (self.pressure_Pa, self.shear_Pa, self.heat_W_m2))
+
+
+def lagrange_stencil(gamma, n: int):
+    """`WallTable.evaluate`'s 4-point cubic Lagrange stencil at each gamma on a uniform grid of n points over
+    [-1, 1]: (first point i - 1 of the stencil given as i, the offset t from point i in steps, the weights
+    (w0, w1, w2, w3) of points i - 1 .. i + 2). It depends on gamma and n only, so one stencil serves every
+    table on the same grid (vleo.orbit.aero_drag: 308 node tables over one body's incidences)."""
+    gamma = np.clip(np.asarray(gamma, dtype=float), -1.0, 1.0)
+    h = 2.0 / (n - 1)
+    pos = (gamma + 1.0) / h
+    i = np.clip(np.floor(pos).astype(np.int64), 1, n - 3)
+    t = pos - i  # in [-1, 2] at the clipped ends, [0, 1) inside
+    w = (-t * (t - 1.0) * (t - 2.0) / 6.0, (t + 1.0) * (t - 1.0) * (t - 2.0) / 2.0,
+         -(t + 1.0) * t * (t - 2.0) / 2.0, (t + 1.0) * t * (t - 1.0) / 6.0)
+    return i, t, w
+
+
+def interpolate(column, i, w):
+    """A tabulated column at a `lagrange_stencil` (i, w)."""
+    w0, w1, w2, w3 = w
+    return w0 * column[i - 1] + w1 * column[i] + w2 * column[i + 1] + w3 * column[i + 2]
 
 
 def wall_table(atm: Atmosphere, surface: Surface, n_grid: int = N_GRID, n_chebyshev: int | None = None,

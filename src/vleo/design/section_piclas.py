@@ -22,12 +22,10 @@ from vleo.physics.surface import Surface
 
 def _lagrange_weights(gamma, n: int):
     """Stencil start i and the cubic weights (and their d/dgamma) of WallTable.evaluate on n grid points."""
+    from vleo.aero.kernel import lagrange_stencil
+
     h = 2.0 / (n - 1)
-    pos = (np.clip(gamma, -1.0, 1.0) + 1.0) / h
-    i = np.clip(np.floor(pos).astype(np.int64), 1, n - 3)
-    t = pos - i
-    w = (-t * (t - 1.0) * (t - 2.0) / 6.0, (t + 1.0) * (t - 1.0) * (t - 2.0) / 2.0,
-         -(t + 1.0) * t * (t - 2.0) / 2.0, (t + 1.0) * t * (t - 1.0) / 6.0)
+    i, t, w = lagrange_stencil(gamma, n)
     dw = (-(3.0 * t * t - 6.0 * t + 2.0) / 6.0, (3.0 * t * t - 4.0 * t - 1.0) / 2.0,
           -(3.0 * t * t - 2.0 * t - 2.0) / 2.0, (3.0 * t * t - 1.0) / 6.0)
     return i, w, tuple(d / h for d in dw)

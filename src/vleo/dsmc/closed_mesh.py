@@ -14,6 +14,7 @@ from vleo.geometry.closed_mesh import (  # noqa: F401 - re-exported: the DSMC's 
     merge_vertices,
     read_binary_stl,
 )
+from vleo.geometry.convexity import recorded_convexity
 
 
 def read_dsmc_mesh(path):
@@ -30,22 +31,5 @@ def read_dsmc_mesh(path):
     raw = ClosedMesh(soup, np.arange(len(soup), dtype=np.int64).reshape((-1, 3)))
     check_finite_size(raw, name)  # before merging, as load_mesh: NaNs and unit errors named as such
     mesh = check_closed(ClosedMesh.from_corners(soup), name)
-    mesh.hull_convex = _recorded_convexity(path, data)
+    mesh.hull_convex = recorded_convexity(path, data)
     return mesh
-
-
-def _recorded_convexity(path: Path, data: bytes) -> bool | None:
-    """`hull_convex` of the mesh step's JSON beside the STL (vleo.geometry.meshinfo.stl_facts), when that
-    JSON names this file's sha256; else None (the DSMC then runs the test itself: scipy's qhull, ~0.2 s)."""
-    import hashlib
-    import json
-
-    side = path.with_suffix(".json")
-    try:
-        facts = json.loads(side.read_text()) if side.is_file() else {}
-    except (OSError, ValueError):
-        return None
-    convex = facts.get("hull_convex") if isinstance(facts, dict) else None
-    if not isinstance(convex, bool) or facts.get("stl_sha256") != hashlib.sha256(data).hexdigest():
-        return None
-    return convex

@@ -112,7 +112,7 @@ def load_mesh(path) -> trimesh.Trimesh:
                              "(or an empty one)")
     check_finite_size(mesh, repr(str(path)))  # before merging vertices: NaNs and unit errors named as such
     mesh.process(validate=False)  # what load_mesh(process=True) does
-    return check_closed(mesh, repr(str(path)))
+    return with_recorded_convexity(check_closed(mesh, repr(str(path))), path)
 
 
 def as_trimesh(mesh) -> trimesh.Trimesh:
@@ -143,7 +143,12 @@ def as_dsmc_mesh(mesh):
 
 
 # the DSMC's convex test lives with the mesh facts (the mesh steps record it in each body's JSON)
-from vleo.geometry.convexity import CONVEX_TOL, convex_hull_volume, is_convex  # noqa: E402,F401
+from vleo.geometry.convexity import (  # noqa: E402,F401
+    CONVEX_TOL,
+    convex_hull_volume,
+    is_convex,
+    with_recorded_convexity,
+)
 
 
 def projected_area(mesh: trimesh.Trimesh, direction) -> float:

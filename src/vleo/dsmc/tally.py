@@ -58,6 +58,15 @@ class SurfaceTally:
 SLICE_CHUNK_ELEMENTS = 1 << 18  # triangles x edges evaluated at once: about 2 MiB per temporary
 
 
+def _sorted3(s):
+    """The three columns of s (n, 3), sorted per row: (low, middle, high), by a three-comparator network (the
+    values np.sort would give, ~15x faster on rows of three)."""
+    a, b, c = s[:, 0], s[:, 1], s[:, 2]
+    lo, hi = np.minimum(a, b), np.maximum(a, b)
+    mid_hi = np.maximum(lo, c)
+    return np.minimum(lo, c), np.minimum(hi, mid_hi), np.maximum(hi, mid_hi)
+
+
 def slice_areas(mesh, flow_dir, edges) -> np.ndarray:
     """Exact surface area of the mesh between consecutive planes s = edges[i] (s = r . flow_dir).
 
@@ -75,24 +84,34 @@ def slice_areas(mesh, flow_dir, edges) -> np.ndarray:
     span = max(float(edges[-1] - edges[0]), 1e-300)
     out = np.zeros(n_edges - 1)
     cum = np.zeros(n_edges)
-    x = edges[None, :]
+    # row k: 0 below edge k, 1 from it on (the area fraction below each plane of a triangle wholly below edge k)
+    step_rows = (np.arange(n_edges)[None, :] >= np.arange(n_edges + 1)[:, None]).astype(float)
     step = max(1, SLICE_CHUNK_ELEMENTS // n_edges)
     for lo in range(0, len(tris), step):
-        s = np.sort(tris[lo:lo + step] @ u, axis=1)
+        sa, sb, sc = _sorted3(tris[lo:lo + step] @ u)
         area = area_all[lo:lo + step]
-        width = s[:, 2] - s[:, 0]
-        flat = width <= 1e-12 * span
+        flat = sc - sa <= 1e-12 * span
         # triangles normal to the flow (nose and tail discs) go whole into the slice that holds them
-        idx = np.clip(np.searchsorted(edges, s[flat, 0], side="right") - 1, 0, n_edges - 2)
+        idx = np.clip(np.searchsorted(edges, sa[flat], side="right") - 1, 0, n_edges - 2)
         out += np.bincount(idx, area[flat], n_edges - 1)
         keep = ~flat
-        sa, sb, sc = s[keep, 0:1], s[keep, 1:2], s[keep, 2:3]
+        sa, sb, sc = sa[keep], sb[keep], sc[keep]
+        # The fraction of each triangle's area below each plane: 0 at and below s_a, 1 at and above s_c (edges
+        # k_c on), the quadratic pieces only at the edges k_a .. k_c - 1 strictly between. A triangle spans a
+        # few of the planes, so the triangles x edges matrix is filled from `step_rows` and the few pieces, not
+        # evaluated everywhere: about 8x less time, and the same matrix bit for bit, hence the same product.
+        k_a = np.searchsorted(edges, sa, side="right")  # the first edge above s_a
+        k_c = np.searchsorted(edges, sc, side="left")  # the first edge at or above s_c
+        frac = step_rows[k_c]
+        n_in = k_c - k_a
+        t = np.repeat(np.arange(len(sa)), n_in)
+        e = k_a[t] + np.arange(len(t)) - np.repeat(np.cumsum(n_in) - n_in, n_in)
+        xe, ta, tb, tc = edges[e], sa[t], sb[t], sc[t]
         with np.errstate(invalid="ignore", divide="ignore"):
-            lower = np.where(sb > sa, (x - sa) ** 2 / ((sb - sa) * (sc - sa)), 1.0)
-            upper = np.where(sc > sb, 1.0 - (sc - x) ** 2 / ((sc - sa) * (sc - sb)), 1.0)
-        frac = np.where(x <= sa, 0.0, np.where(x >= sc, 1.0, np.where(x < sb, lower, upper)))
-        del lower, upper
-        cum += area[keep] @ np.clip(frac, 0.0, 1.0)
+            lower = np.where(tb > ta, (xe - ta) ** 2 / ((tb - ta) * (tc - ta)), 1.0)
+            upper = np.where(tc > tb, 1.0 - (tc - xe) ** 2 / ((tc - ta) * (tc - tb)), 1.0)
+        frac[t, e] = np.clip(np.where(xe < tb, lower, upper), 0.0, 1.0)
+        cum += area[keep] @ frac
     return out + np.diff(cum)
 
 

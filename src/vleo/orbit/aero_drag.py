@@ -123,6 +123,7 @@ class AeroPanel:
         self._area = np.bincount(inverse.ravel(), am.areas * lit)
         self._gamma = gamma[first]
         self._node_values: dict[str, np.ndarray] = {}
+        self._stencil = None  # (grid size, lagrange_stencil of the incidences): built by the first _drag
         self._convex = bool(am.convex)
 
     @property
@@ -152,12 +153,19 @@ class AeroPanel:
         obj._area = np.asarray(state["area"], float)
         obj._convex = bool(state["convex"])
         obj._node_values = {k[len("nodes_"):]: np.asarray(state[k], float) for k in state if k.startswith("nodes_")}
+        obj._stencil = None
         return obj
 
     def _drag(self, table) -> float:
         """sum_j A_j lit_j [p gamma + tau (1 - gamma^2)] of one wall table: drag in N (per unit number density
         for the single-species node tables)."""
-        p, tau, _ = table.evaluate(self._gamma)
+        from vleo.aero.kernel import interpolate, lagrange_stencil
+
+        n = len(table.gamma)
+        if self._stencil is None or self._stencil[0] != n:  # one stencil for all of a body's node tables
+            self._stencil = (n, *lagrange_stencil(self._gamma, n))
+        _, i, _, w = self._stencil
+        p, tau = interpolate(table.pressure_Pa, i, w), interpolate(table.shear_Pa, i, w)  # as table.evaluate
         g = self._gamma
         return float(np.sum(self._area * (p * g + tau * (1.0 - g * g))))
 

@@ -107,7 +107,9 @@ def _load_mesh(path):
         raise VleoInputError(f"cannot read mesh {str(path)!r}: {exc}") from None
     if len(mesh.faces) == 0:
         raise VleoInputError(f"mesh {str(path)!r} has no triangles")
-    return mesh
+    from vleo.geometry.convexity import with_recorded_convexity
+
+    return with_recorded_convexity(mesh, path)
 
 
 def decay_table(bodies: dict, scenarios=("low", "moderate", "high"), start_kms=(350.0,), reference=None,
