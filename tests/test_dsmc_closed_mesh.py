@@ -186,8 +186,9 @@ def test_the_mesh_steps_record_the_dsmc_convex_test_for_exactly_those_bytes(tmp_
 
 
 def test_the_trimesh_readers_take_the_recorded_convex_test_too(tmp_path):
-    """load_mesh (the aero steps' reader) and the decay's reader keep the recorded flag in trimesh's cache of
-    the mesh, so is_convex skips qhull; only while the hash matches, and never once the mesh is changed."""
+    """load_mesh (the aero steps' reader), the decay's reader and a ClosedMesh turned into a trimesh.Trimesh keep
+    the recorded flag in trimesh's cache of the mesh, so is_convex skips qhull; only while the hash matches, and
+    never once the mesh is changed."""
     from vleo.geometry.meshinfo import write_body
     from vleo.orbit.table import _load_mesh
 
@@ -198,7 +199,7 @@ def test_the_trimesh_readers_take_the_recorded_convex_test_too(tmp_path):
     facts = json.loads(side.read_text())
     facts["hull_convex"] = True  # a wrong flag, to see that it is the one taken
     side.write_text(json.dumps(facts))
-    for read in (load_mesh, _load_mesh):
+    for read in (load_mesh, _load_mesh, lambda path: read_dsmc_mesh(path).to_trimesh()):
         mesh = read(stl)
         assert is_convex(mesh) is True
         mesh.vertices = mesh.vertices * 1.0001  # a changed mesh: trimesh drops the flag, the hull decides

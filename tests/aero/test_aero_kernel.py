@@ -126,3 +126,28 @@ def test_half_range_moments_against_quad():
 def test_table_reports_quadrature_accuracy():
     t = wall_table(ATM, Surface(0.9, 0.9))
     assert 0 <= t.quadrature_rel_error < 1e-11
+
+
+def test_panel_loads_builds_one_wall_table_per_free_stream_and_surface(monkeypatch):
+    # the PICLas wall table (~0.2 s) is built once per (free stream, surface) in a process and shared: an
+    # appendage case asks for the loads of two meshes at one surface; the loads are those of a fresh table
+    from vleo.aero import kernel
+
+    built = []
+    fresh = kernel.wall_table
+
+    def counting(atm, surface, **kw):
+        built.append(surface)
+        return fresh(atm, surface, **kw)
+
+    monkeypatch.setattr(kernel, "wall_table", counting)
+    monkeypatch.setattr(kernel, "_TABLES", {})
+    atm, wall = Atmosphere.paper_350km(), Surface(0.65, 0.65)
+    a = panel_loads(box(), atm, wall, aoa_deg=3.0)
+    b = panel_loads(trimesh.creation.icosphere(subdivisions=2, radius=0.1), atm, wall)
+    assert built == [wall]
+    panel_loads(box(), atm, Surface(0.2, 0.2))
+    assert built == [wall, Surface(0.2, 0.2)]
+    assert a.drag_N == panel_loads(box(), atm, wall, aoa_deg=3.0, table=fresh(atm, wall)).drag_N
+    assert b.drag_N == panel_loads(trimesh.creation.icosphere(subdivisions=2, radius=0.1), atm, wall,
+                                   table=fresh(atm, wall)).drag_N

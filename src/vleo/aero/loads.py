@@ -8,7 +8,7 @@ import numpy as np
 import trimesh
 
 from vleo.aero.assemble import assemble_tabulated
-from vleo.aero.kernel import WallTable, wall_table
+from vleo.aero.kernel import WallTable, shared_wall_table
 from vleo.aero.shading import lit_panels, panel_samples, ray_intersector
 from vleo.errors import VleoInputError
 from vleo.physics.atmosphere import Atmosphere
@@ -219,8 +219,8 @@ def panel_loads(mesh, atm: Atmosphere, surface: Surface | CllSurface, aoa_deg: f
         shaded = float((am.areas[front] * (1.0 - frac)).sum() / front_area) if front_area > 0 else 0.0
 
     if model == "piclas":
-        if table is None:
-            table = wall_table(atm, surface)
+        if table is None:  # built once per (free stream, surface) in a process: an appendage case asks twice
+            table = shared_wall_table(atm, surface)
         forces, pressure, shear, force, moment, heat = assemble_tabulated(
             am.normals, am.areas, lit, centres, u, ref, table.pressure_Pa, table.shear_Pa, table.heat_W_m2)
     elif model == "cll":

@@ -192,4 +192,8 @@ class ClosedMesh:
         """The same mesh as a trimesh.Trimesh (imports trimesh: for the steps after the DSMC that need it)."""
         import trimesh
 
-        return trimesh.Trimesh(np.array(self.vertices), np.array(self.faces), process=False)
+        from vleo.geometry.convexity import remember_convexity
+
+        tm = trimesh.Trimesh(np.array(self.vertices), np.array(self.faces), process=False)
+        remember_convexity(tm, self.hull_convex)  # the flag recorded beside the STL, if any, goes along
+        return tm
