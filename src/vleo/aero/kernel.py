@@ -137,9 +137,10 @@ class WallTable:
 
 def lagrange_stencil(gamma, n: int):
     """`WallTable.evaluate`'s 4-point cubic Lagrange stencil at each gamma on a uniform grid of n points over
-    [-1, 1]: (first point i - 1 of the stencil given as i, the offset t from point i in steps, the weights
-    (w0, w1, w2, w3) of points i - 1 .. i + 2). It depends on gamma and n only, so one stencil serves every
-    table on the same grid (vleo.orbit.aero_drag: 308 node tables over one body's incidences)."""
+    [-1, 1]: (i, t, w), the stencil covering grid points i - 1 .. i + 2, gamma's offset t from point i in grid
+    steps, and w = (w0, w1, w2, w3), the weights of those four points. It depends on gamma and n only, so one
+    stencil serves every table on the same grid (vleo.orbit.aero_drag: 308 node tables over one body's
+    incidences)."""
     gamma = np.clip(np.asarray(gamma, dtype=float), -1.0, 1.0)
     h = 2.0 / (n - 1)
     pos = (gamma + 1.0) / h

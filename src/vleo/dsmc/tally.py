@@ -59,8 +59,8 @@ SLICE_CHUNK_ELEMENTS = 1 << 18  # triangles x edges evaluated at once: about 2 M
 
 
 def _sorted3(s):
-    """The three columns of s (n, 3), sorted per row: (low, middle, high), by a three-comparator network (the
-    values np.sort would give, ~15x faster on rows of three)."""
+    """The three columns of s (n, 3), sorted per row: (low, middle, high), by a three-comparator network: the
+    values np.sort(s, axis=1) gives, without its per-row sorting calls."""
     a, b, c = s[:, 0], s[:, 1], s[:, 2]
     lo, hi = np.minimum(a, b), np.maximum(a, b)
     mid_hi = np.maximum(lo, c)
@@ -99,7 +99,8 @@ def slice_areas(mesh, flow_dir, edges) -> np.ndarray:
         # The fraction of each triangle's area below each plane: 0 at and below s_a, 1 at and above s_c (edges
         # k_c on), the quadratic pieces only at the edges k_a .. k_c - 1 strictly between. A triangle spans a
         # few of the planes, so the triangles x edges matrix is filled from `step_rows` and the few pieces, not
-        # evaluated everywhere: about 8x less time, and the same matrix bit for bit, hence the same product.
+        # evaluated everywhere: 5-8x less time on the study's bodies, and the same matrix bit for bit, hence the same
+        # product.
         k_a = np.searchsorted(edges, sa, side="right")  # the first edge above s_a
         k_c = np.searchsorted(edges, sc, side="left")  # the first edge at or above s_c
         frac = step_rows[k_c]
