@@ -44,8 +44,8 @@ def test_one_case_splits_drag_and_compares_the_panel_model(body):
     # specular walls: re-hits raise the drag (wings catch molecules that graze the body)
     assert row["multi_reflection_pct"] > 3 * row["multi_reflection_stderr_pct"]
     # per-kind drag from the full run's batch groups (4 batches -> 4 samples) adds up to that run's total;
-    # the panel's per-kind drag to its total
-    assert row["n_seeds"] == 4 and row["n_runs"] == 2 and row["drag_wing_stderr_N"] > 0
+    # the panel's per-kind drag to its total; one run tallied all reflections and the first hits
+    assert row["n_seeds"] == 4 and row["n_runs"] == 1 and row["drag_wing_stderr_N"] > 0
     assert row["drag_body_N"] + row["drag_wing_N"] == pytest.approx(row["drag_dsmc_N"], rel=1e-10)
     # paired per-sample differences: the wings' re-hit drag carries an error bar
     assert row["mr_drag_wing_stderr_N"] > 0
@@ -56,6 +56,6 @@ def test_one_case_splits_drag_and_compares_the_panel_model(body):
     row2 = app.run_case(mesh, info["face_part"], info["part_names"], atm, Surface(0.0, 0.0, 300.0), 0.0, 16000, 0,
                         3, 4, 1, info["a_ref_m2"], base_mesh=body[0], base_result=given)
     assert (row2["drag_base_dsmc_N"], row2["drag_base_dsmc_stderr_N"], row2["n_base_particles"]) == (1.5e-5, 2e-8, 123)
-    assert row2["drag_dsmc_N"] == row["drag_dsmc_N"] and row2["n_runs"] == 2
+    assert row2["drag_dsmc_N"] == row["drag_dsmc_N"] and row2["n_runs"] == 1
     m = app.static_margin(mesh, atm, Surface(0.95, 0.95, 300.0), 2.0, 0.5)
     assert m["static_margin"] > 0  # wings aft of the CG: statically stable

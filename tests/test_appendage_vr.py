@@ -51,10 +51,11 @@ def test_first_hit_run_reuses_the_strata_and_stays_paired(wings, atm, s):
     runs = []
     mr = multiple_reflection_share(mesh, atm, Surface(s, s, 300.0), N, seed=5, batches=BATCHES, threads=1,
                                    a_ref_m2=info["a_ref_m2"], run=recording_run(runs), variance_reduction=VR)
-    (_, full), (kw_one, one) = runs
-    assert kw_one["max_reflections"] == 1 and kw_one["pilot_max_reflections"] == full.reflection_cap
+    ((kw, full),) = runs  # one run: all reflections, and the first hits alone (first_hits)
+    one = full.first_hit
+    assert kw["first_hits"] and one.reflection_cap == 1
     fv, ov = full.to_dict()["variance_reduction"], one.to_dict()["variance_reduction"]
-    assert isinstance(fv["strata"], int) and fv["strata"] == ov["strata"]  # the strata were used, both runs
+    assert isinstance(fv["strata"], int) and fv["strata"] == ov["strata"]  # the strata were used, both tallies
     # same counts -> same particles -> the same first hits: the paired difference is far tighter than the
     # difference of two independent runs would be
     indep = np.hypot(mr["drag_stderr_N"], mr["single_hit_drag_stderr_N"])
@@ -151,7 +152,7 @@ def test_batch_error_bars_agree_with_the_seeds(wings, atm):
     rest = (3, 32, 1, info["a_ref_m2"])
     batch = app.run_case(*args, 0, *rest)
     seeds = app.run_case(*args, 8, *rest)
-    assert batch["n_seeds"] == 16 and seeds["n_seeds"] == 8 and batch["n_runs"] == 2 and seeds["n_runs"] == 10
+    assert batch["n_seeds"] == 16 and seeds["n_seeds"] == 8 and batch["n_runs"] == 1 and seeds["n_runs"] == 9
     for kind in ("body", "wing"):
         err = np.hypot(batch[f"drag_{kind}_stderr_N"], seeds[f"drag_{kind}_stderr_N"])
         assert abs(batch[f"drag_{kind}_N"] - seeds[f"drag_{kind}_N"]) < K * err, kind
@@ -164,14 +165,16 @@ def test_vr_case_parts_sum_to_the_total_and_agree_with_the_plain_case(wings, bod
     runs = []
     vr = app.run_case(*args, base_mesh=body[0], base_a_ref_m2=body[1]["a_ref_m2"], variance_reduction=VR,
                       run=recording_run(runs))
-    assert all(kw.get("variance_reduction") == VR for kw, _ in runs) and len(runs) == 2 + 4 + 1
-    for _, r in runs[:-1]:  # the per-triangle tally carries the same conditional means: parts sum to the total
+    assert all(kw.get("variance_reduction") == VR for kw, _ in runs) and len(runs) == 1 + 4 + 1
+    tallied = [runs[0][1], runs[0][1].first_hit] + [r for _, r in runs[1:-1]]
+    for r in tallied:  # the per-triangle tally carries the same conditional means: parts sum to the total
         assert part_forces(r, info["face_part"], 3)["drag_N"].sum() == pytest.approx(r.drag_N, rel=1e-10)
-    # the batch-group scheme (n_seeds 0): two runs on the appendage mesh, every sample's parts sum to its total
+    # the batch-group scheme (n_seeds 0): one run on the appendage mesh (all reflections and first hits), every
+    # sample's parts sum to its total in both tallies
     runs0 = []
     vr0 = app.run_case(*args[:7], 0, *args[8:], variance_reduction=VR, run=recording_run(runs0))
-    assert len(runs0) == 2 and vr0["drag_dsmc_N"] == vr["drag_dsmc_N"]
-    for _, r in runs0:
+    assert len(runs0) == 1 and vr0["drag_dsmc_N"] == vr["drag_dsmc_N"]
+    for r in (runs0[0][1], runs0[0][1].first_hit):
         n_s = batch_part_drag(r).shape[0]  # 16 batches -> 16 slots of one batch each
         per_slot = np.array([r.batch_drag_N[s::n_s].mean() for s in range(n_s)])
         assert n_s == 16 and np.allclose(batch_part_drag(r).sum(axis=1), per_slot, rtol=1e-10, atol=0)

@@ -43,4 +43,5 @@ def test_one_compiled_kernel_serves_every_option():
              aoa_deg=3, sideslip_deg=2, moment_point=[0, 0, 0], convex_shortcut=False, max_reflections=5)
     run_dsmc(box, atm.subset(["O"]), Surface(0.5, 0.2), 2000, threads=1, batches=4, inject_faces="upstream",
              a_ref_m2=1e-2)
+    run_dsmc(box, atm, Surface(0.5, 0.2), 2000, threads=1, batches=4, first_hits=True)
     assert len(trace_chunk.signatures) == 1

@@ -6,6 +6,7 @@ _allocate_tallies (per-batch and per-slot arrays) -> _trace (the kernel, in fixe
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import sys
 import time
@@ -23,6 +24,7 @@ from vleo.dsmc.injection import InjectionBox, allocate, face_fluxes
 from vleo.dsmc.mesh import as_dsmc_mesh, body_length, check_closed, is_convex, projected_area
 from vleo.dsmc.records import (
     NO_FIRST_FLIGHTS,
+    NO_FIRST_HITS,
     WALL_CLL,
     WALL_MAXWELL,
     FieldTally,
@@ -154,6 +156,10 @@ class DsmcResult:
     # run_dsmc(face_groups=...) only: (samples, groups, 3) mean force per batch of each face group in each
     # independent sample (one work slot = an equal share of the batches); None otherwise (not in the JSON)
     group_batch_force_N: np.ndarray | None = dc_field(default=None, repr=False)
+    # run_dsmc(first_hits=True) only: the result of the same particles stopped at their first hit, which is
+    # run_dsmc(max_reflections=1, pilot_max_reflections=<this run's cap>)'s in every number but the timings
+    # (not in the JSON)
+    first_hit: DsmcResult | None = dc_field(default=None, repr=False)
 
     def __getattr__(self, name):
         # only called when normal lookup fails: the flat names of settings and checks
@@ -280,8 +286,9 @@ def _allocate_tallies(tm, box, u, moment_point, field, profile_bins, batches, n_
     return tallies, _field_grid(tm, box, field, n_slots), profile, prof_edges
 
 
-def _trace(work, inj, gas, wall, bvh, tallies, field, profile, threads, progress):
-    """Run the kernel over all particles in N_CHUNKS fixed chunks; returns (trace seconds, threads used)."""
+def _trace(work, inj, gas, wall, bvh, tallies, field, profile, threads, progress, first_hits=NO_FIRST_HITS):
+    """Run the kernel over all particles in N_CHUNKS fixed chunks; returns (trace seconds, threads used).
+    first_hits: (Tallies, ProfileTally) of the first hits alone when work.first_hits."""
     old_threads = numba.get_num_threads()
     if threads is not None:
         numba.set_num_threads(int(threads))
@@ -299,7 +306,8 @@ def _trace(work, inj, gas, wall, bvh, tallies, field, profile, threads, progress
                 first = FirstFlights(*first_flights(p0, p1, work, inj, gas, bvh_rec))
             else:
                 first = NO_FIRST_FLIGHTS
-            trace_chunk(p0, p1, work, inj, gas, wall, bvh_rec, tallies, field, profile, first, used_threads)
+            trace_chunk(p0, p1, work, inj, gas, wall, bvh_rec, tallies, field, profile, first, *first_hits,
+                        used_threads)
             del first  # before the next call's are made: one call's first flights in memory at a time
             if progress:
                 _progress(j + 1, len(edges) - 1, t_trace)
@@ -329,7 +337,7 @@ def _stratify(tm, box, flux, inj, gas, wall, bvh, work, u, moment_point, n_parti
     p_inj = Injection(ks, fs, off, wgt, box.lo, box.hi, inj.drift, lo, hi, q0, q1)
     n_slots = _n_slots(pb, len(tm.faces))
     p_work = work._replace(seed=np.uint64(int(work.seed) ^ vr_mod.PILOT_SEED_XOR), n_per_batch=n_pilot // pb,
-                           n_batches=pb, n_slots=n_slots)
+                           n_batches=pb, n_slots=n_slots, first_hits=False)
     if pilot_max_reflections is not None:
         p_work = p_work._replace(max_reflections=int(pilot_max_reflections))
     p_tallies, p_field, p_profile, _ = _allocate_tallies(tm, box, u, moment_point, None, 1, pb, len(gas.masses),
@@ -479,7 +487,7 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface | CllSurface | None, n_part
              bvh: Bvh | None = None, profile_bins: int = 50, convex_shortcut: bool = True,
              sideslip_deg: float = 0.0, wall_model: str | None = None, alpha_n: float | None = None,
              sigma_t: float | None = None, variance_reduction=None,
-             pilot_max_reflections: int | None = None, face_groups=None) -> DsmcResult:
+             pilot_max_reflections: int | None = None, face_groups=None, first_hits: bool = False) -> DsmcResult:
     """Collisionless DSMC of `mesh` (trimesh.Trimesh, ClosedMesh, (vertices, faces) or a path) in the free
     stream `atm` with the wall `surface`: a `Surface(alpha_t, g)` (PICLas Maxwell wall) or a `CllSurface(alpha_n,
     sigma_t)` (Cercignani-Lampis-Lord, docs/cll.md). Equivalently wall_model="cll" with alpha_n, sigma_t
@@ -503,6 +511,11 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface | CllSurface | None, n_part
         each independent sample of the run (work slot), for per-group error bars from one run
         (vleo.study.parts.batch_part_drag). Costs slots x groups x 3 floats; every other number of the run
         is unchanged whenever the usual slot count divides `batches` (32 batches: always).
+    first_hits: also tally each particle's first hit alone: the result then carries `first_hit`, the
+        DsmcResult that this run stopped at the first hit (max_reflections=1, with this run's strata pilot)
+        would give, in every number but the timings, from the same particles: the paired first-hit run of
+        vleo.study.parts.multiple_reflection_share without tracing its particles a second time. Not with
+        `field` (the first-hit run's flow field would end at the first hits).
     """
     t_start = time.perf_counter()
     surface = _resolve_surface(surface, wall_model, alpha_n, sigma_t)
@@ -512,6 +525,8 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface | CllSurface | None, n_part
     if "wall" in techniques and isinstance(surface, CllSurface):
         raise VleoInputError("variance_reduction 'wall' needs the Maxwell wall (its conditional mean is not "
                              "implemented for CLL)")
+    if first_hits and field is not None:
+        raise VleoInputError("first_hits tallies no flow field: run with max_reflections=1 for the first hits' field")
     batches = int(batches)
     n_per_batch = int(n_particles) // batches
     frame = (flow_direction(aoa_deg, sideslip_deg), lift_direction(aoa_deg, sideslip_deg),
@@ -542,7 +557,7 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface | CllSurface | None, n_part
         n_slots = _group_slots(batches, n_slots)
     nudge = 1e-9 * float(np.max(box.hi - box.lo))  # restart off the wall, relative to the box size
     work = Work(np.uint64(seed), n_per_batch, batches, n_slots, convex, nudge, int(max_reflections),
-                "wall" in techniques)
+                "wall" in techniques, bool(first_hits))
     vr_facts = {"techniques": list(techniques)}
     if "strata" in techniques:
         if pilot_max_reflections is not None and int(pilot_max_reflections) < 1:
@@ -554,7 +569,13 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface | CllSurface | None, n_part
                                                                     batches, len(atm.species), n_slots,
                                                                     len(inj.grp_species))
 
-    trace_s, used_threads = _trace(work, inj, gas, wall, bvh, tallies, field_rec, profile_rec, threads, progress)
+    hit1 = NO_FIRST_HITS
+    if first_hits:  # the same shapes: the first-hit run's tallies
+        t1, _, p1, _ = _allocate_tallies(tm, box, u, moment_point, None, profile_bins, batches, len(atm.species),
+                                         n_slots, len(inj.grp_species))
+        hit1 = (t1, p1)
+    trace_s, used_threads = _trace(work, inj, gas, wall, bvh, tallies, field_rec, profile_rec, threads, progress,
+                                   hit1)
 
     cll = surface if isinstance(surface, CllSurface) else None
     settings = RunSettings(
@@ -567,5 +588,11 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface | CllSurface | None, n_part
                    "molecules_per_s": float(flux.sum()), "groups": len(inj.grp_species)},
         wall_model=surface.model, alpha_n=None if cll is None else float(cll.alpha_n),
         sigma_t=None if cll is None else float(cll.sigma_t), variance_reduction=vr_facts)
-    return _reduce(tm, atm, bvh, frame, a_ref_m2, tallies, field_rec, profile_rec, prof_edges, settings, t_start,
-                   trace_s, face_groups)
+    res = _reduce(tm, atm, bvh, frame, a_ref_m2, tallies, field_rec, profile_rec, prof_edges, settings, t_start,
+                  trace_s, face_groups)
+    if first_hits:
+        one = _reduce(tm, atm, bvh, frame, a_ref_m2, hit1[0], field_rec, hit1[1], prof_edges,
+                      dataclasses.replace(settings, reflection_cap=1), t_start, trace_s, face_groups)
+        one.checks.wall_s = res.checks.wall_s  # one run made both
+        res.first_hit = one
+    return res

@@ -15,9 +15,10 @@ _NO_BANDS = np.zeros(0)  # (bench.py)
 
 # what to trace: seed, particles per batch, batches, work slots; the convex shortcut (no exit ray after a
 # reflection), the restart nudge off the wall (m) and the cap on wall hits per particle; rb_wall: tally each hit
-# with the wall's expected re-emission velocity (Rao-Blackwellised, docs/dsmc.md *Variance reduction*)
+# with the wall's expected re-emission velocity (Rao-Blackwellised, docs/dsmc.md *Variance reduction*);
+# first_hits: also tally every particle's first hit alone (the tallies of the same run stopped there)
 Work = namedtuple("Work", ["seed", "n_per_batch", "n_batches", "n_slots", "convex", "nudge", "max_reflections",
-                           "rb_wall"], defaults=(False,))
+                           "rb_wall", "first_hits"], defaults=(False, False))
 
 # the free-stream source: (species, face) groups with their particle ranges [offset[i], offset[i+1]) in a
 # batch and weights (molecules/s per test particle); the injection box and the drift velocity (m/s); per group
@@ -58,3 +59,9 @@ FieldTally = namedtuple("FieldTally", ["on", "lo", "cell", "zlo", "zhi", "grid"]
 
 # drag profile along the flow: free-stream direction, s of the nose, slice width (m), per-batch drag (B, bins)
 ProfileTally = namedtuple("ProfileTally", ["flow_dir", "s0", "ds", "drag"])
+
+# the first-hit tallies of a run without Work.first_hits: one-row placeholders of the same field types (one
+# compiled kernel), never written
+NO_FIRST_HITS = (Tallies(np.zeros((1, 1, 3)), np.zeros((1, 3)), np.zeros(1), np.zeros((1, 8), np.int64),
+                         np.zeros(1), np.zeros((1, 1, 5)), np.zeros(3), np.zeros((1, 1, 3))),
+                 ProfileTally(np.zeros(3), 0.0, 1.0, np.zeros((1, 1))))

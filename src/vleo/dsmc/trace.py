@@ -382,10 +382,15 @@ def to_particle_order(t_cast, tri_cast, pos):
 # error_model="numpy": no Python zero-division checks in the hot loop (speeds are never zero)
 @njit(cache=True, error_model="numpy")
 def trace_slot(s, p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, first, stack, stack_t, hb_tri,
-               hb_val):
+               hb_val, hit1, prof1, hb1_tri, hb1_val, acc1, cnt1):
     """Slot s's share of a `trace_chunk` call: particles p0..p1-1 of its batches s, s + S, ..., in index order,
     into its own rows of the tallies. stack, stack_t: the traversal's scratch; hb_tri, hb_val: the hit buffer
-    (empty on return). `trace_chunk` is the loop that claims the slots and calls this."""
+    (empty on return). With work.first_hits, every particle's first hit also goes into `hit1` (Tallies) and
+    `prof1` (ProfileTally) through its own hit buffer hb1_tri, hb1_val: each sum taken in the order the run
+    with max_reflections=1 takes it, so those tallies are that run's in every bit; all but `hit1.grp` (the
+    per-group spreads that only a strata pilot's tallies hand on). acc1 (9 floats), cnt1 (2 ints): the first
+    hits' running sums and counters, in memory rather than in registers, so that a run without first hits keeps
+    the registers of its own loop. `trace_chunk` is the loop that claims the slots and calls this."""
     n_groups = inj.grp_species.shape[0]
     n_per_batch, n_batches, n_slots = work.n_per_batch, work.n_batches, work.n_slots
     ref_point = tallies.ref_point
@@ -401,9 +406,24 @@ def trace_slot(s, p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, fi
     nb = 0
     fld = s_field[s]
     grp_t = s_grp[s]
+    # the first hits' tallies (work.first_hits; else 1-row placeholders, never written), taken out of their
+    # records as above
+    tally1 = work.first_hits
+    s1 = s if tally1 else 0
+    f1_force, f1_moment, f1_heat, f1_stats, f1_speed_dev = hit1.force, hit1.moment, hit1.heat, hit1.stats, \
+        hit1.speed_dev
+    tri1_t, b1_prof = hit1.tri[s1], prof1.drag
+    cnt1[0] = 0  # entries in the first hits' hit buffer
     for b in range(s, n_batches, n_slots):
         mx = my = mz = 0.0
         heat = 0.0
+        # the first hits' batch sums: force of the group (0-2), moment (3-5), heat (6), extreme speed ratios
+        # squared (7, 8); cnt1[1]: leaks on the first ray
+        for j in range(3, 7):
+            acc1[j] = 0.0
+        acc1[7] = np.inf
+        acc1[8] = -np.inf
+        cnt1[1] = 0
         # per-batch counters live in registers: rows of the statistics of other slots share cache lines
         n_hitp = n_multi = n_hits = n_cap = n_leak = n_exit = max_hits = n_rays = 0
         # the extreme speed ratios squared: |sqrt(q) - 1| is largest at one of them (sqrt and x - 1 are monotonic
@@ -427,6 +447,7 @@ def trace_slot(s, p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, fi
             fx = fy = fz = 0.0
             d_sum = d_sq = 0.0  # the group's per-particle drag contributions: sum and sum of squares
             g_hits = 0
+            acc1[0] = acc1[1] = acc1[2] = 0.0
             for i in range(lo_i, hi_i):
                 if given_first:  # injected, and its first ray cast, by first_flights
                     q = b * (p1 - p0) + i - p0
@@ -468,6 +489,8 @@ def trace_slot(s, p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, fi
                     nx, ny, nz = bvh.normal[tri, 0], bvh.normal[tri, 1], bvh.normal[tri, 2]
                     if dx * nx + dy * ny + dz * nz >= 0.0:
                         n_leak += 1  # reached a triangle from behind: inside the body
+                        if hits == 0:
+                            cnt1[1] += 1
                         break
                     hx, hy, hz = px + t * dx, py + t * dy, pz + t * dz
                     if wall.model == WALL_CLL:
@@ -500,6 +523,22 @@ def trace_slot(s, p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, fi
                         add_hits(tri_t, hb_tri, hb_val, nb)
                         nb = 0
                     tally_profile(b_prof, profile, b, hx, hy, hz, jx, jy, jz)
+                    if tally1 and hits == 0:  # the first hit, as the run stopped there tallies it
+                        acc1[0] += jx
+                        acc1[1] += jy
+                        acc1[2] += jz
+                        acc1[3] += dmx
+                        acc1[4] += dmy
+                        acc1[5] += dmz
+                        acc1[6] += e
+                        acc1[7] = min(acc1[7], ratio)
+                        acc1[8] = max(acc1[8], ratio)
+                        buffer_hit(hb1_tri, hb1_val, cnt1[0], tri, jx, jy, jz, e, wgt)
+                        cnt1[0] += 1
+                        if cnt1[0] == HIT_BUFFER:
+                            add_hits(tri1_t, hb1_tri, hb1_val, HIT_BUFFER)
+                            cnt1[0] = 0
+                        tally_profile(b1_prof, prof1, b, hx, hy, hz, jx, jy, jz)
                     hits += 1
                     n_hits += 1
                     if hits >= work.max_reflections:
@@ -523,6 +562,10 @@ def trace_slot(s, p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, fi
             b_force[b, k, 0] += fx
             b_force[b, k, 1] += fy
             b_force[b, k, 2] += fz
+            if tally1:
+                f1_force[b, k, 0] += acc1[0]
+                f1_force[b, k, 1] += acc1[1]
+                f1_force[b, k, 2] += acc1[2]
         b_moment[b, 0] += mx
         b_moment[b, 1] += my
         b_moment[b, 2] += mz
@@ -530,25 +573,44 @@ def trace_slot(s, p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, fi
         store_batch_stats(b_stats, b, n_hitp, n_multi, n_hits, n_cap, n_leak, n_exit, max_hits, n_rays)
         if q_lo <= q_hi:  # the batch had hits
             b_speed_dev[b] = max(b_speed_dev[b], abs(np.sqrt(q_lo) - 1.0), abs(np.sqrt(q_hi) - 1.0))
+        if tally1:
+            f1_moment[b, 0] += acc1[3]
+            f1_moment[b, 1] += acc1[4]
+            f1_moment[b, 2] += acc1[5]
+            f1_heat[b] += acc1[6]
+            # stopped at its first hit, every hitting particle meets the cap once and each of the call's
+            # p1 - p0 particles of the batch casts one ray
+            n_leak1 = cnt1[1]
+            store_batch_stats(f1_stats, b, n_hitp, 0, n_hitp, n_hitp, n_leak1, p1 - p0 - n_hitp - n_leak1,
+                              min(max_hits, 1), p1 - p0)
+            if acc1[7] <= acc1[8]:
+                f1_speed_dev[b] = max(f1_speed_dev[b], abs(np.sqrt(acc1[7]) - 1.0), abs(np.sqrt(acc1[8]) - 1.0))
     add_hits(tri_t, hb_tri, hb_val, nb)
+    add_hits(tri1_t, hb1_tri, hb1_val, cnt1[0])
 
 
 # error_model="numpy": no Python zero-division checks in the hot loop (speeds are never zero)
 @njit(cache=True, parallel=True, error_model="numpy")
-def trace_chunk(p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, first, parts):
+def trace_chunk(p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, first, hit1, prof1, parts):
     """Trace particles p0..p1-1 of every batch (particle p of batch b has id b * n_per_batch + p) on from
     their first flights `first` (records.FirstFlights of `first_flights(p0, p1, ...)`), or, given
     records.NO_FIRST_FLIGHTS, inject them and cast their first rays in index order here (the same numbers);
-    the other arguments are the records of records.py."""
+    hit1, prof1: the first hits' tallies (work.first_hits; records.NO_FIRST_HITS otherwise); the other
+    arguments are the records of records.py."""
     nxt = new_counter()  # the next slot to claim (claim.py: no static split of the slots)
+    n_buf1 = HIT_BUFFER if work.first_hits else 1
     for _part in prange(parts):
         stack = np.empty(bvh.stack_size, np.int64)
         stack_t = np.empty(bvh.stack_size)
         hb_tri = np.empty(HIT_BUFFER, np.int64)
         hb_val = np.empty((HIT_BUFFER, N_TRI))
+        hb1_tri = np.empty(n_buf1, np.int64)
+        hb1_val = np.empty((n_buf1, N_TRI))
+        acc1 = np.empty(9)
+        cnt1 = np.empty(2, np.int64)
         while True:
             s = claim_next(nxt)
             if s >= work.n_slots:
                 break
             trace_slot(s, p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, first, stack, stack_t, hb_tri,
-                       hb_val)
+                       hb_val, hit1, prof1, hb1_tri, hb1_val, acc1, cnt1)

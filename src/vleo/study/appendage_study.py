@@ -125,10 +125,10 @@ def run_case(mesh, face_part, names, atm, surface, aoa_deg: float, n_particles: 
     from_seeds = bool(n_seeds)
     cache = {}
 
-    def cached_run(m, a, s, n, **k):  # both comparisons below share one full-reflection run
+    def cached_run(m, a, s, n, first_hits=False, **k):  # both comparisons below share one run
         key = (id(m), int(n), tuple(sorted((kk, id(v) if isinstance(v, np.ndarray) else v) for kk, v in k.items())))
-        if key not in cache:
-            cache[key] = run(m, a, s, n, **k)
+        if key not in cache or (first_hits and cache[key].first_hit is None):
+            cache[key] = run(m, a, s, n, first_hits=first_hits, **k)
         return cache[key]
 
     common = dict(seed=int(seed), aoa_deg=float(aoa_deg), run=cached_run, **kw)
@@ -149,7 +149,7 @@ def run_case(mesh, face_part, names, atm, surface, aoa_deg: float, n_particles: 
         samples = np.stack([part_forces(r, fp, n_parts)["drag_N"] for r in pb.runs])
         extra_runs, extra_leaked, extra_lost = int(n_seeds), pb.leaked_particles, pb.lost_particles
     else:
-        full = next(r for r in cache.values() if r.reflection_cap != 1)
+        full = next(iter(cache.values()))
         samples = _pad(batch_part_drag(full), n_parts)
         extra_runs = extra_leaked = extra_lost = 0
     part_d, part_e = mean_stderr(samples)
@@ -171,7 +171,8 @@ def run_case(mesh, face_part, names, atm, surface, aoa_deg: float, n_particles: 
         "first_hit_vs_panel_pct": 100.0 * (d1 / float(pl.drag_N) - 1.0),
         "first_hit_vs_panel_stderr_pct": 100.0 * d1e / float(pl.drag_N),
         "mr_particle_fraction": mr["multiple_reflection_fraction"],
-        # every run of the case: the full and the first-hit run (cache), and the per-part seeds if any
+        # every run of the case: the one run of all reflections and first hits (cache; its first-hit tally
+        # counts the same particles, so its leaks are among the run's), and the per-part seeds if any
         "leaked_particles": sum(int(r.leaked_particles) for r in cache.values()) + extra_leaked,
         "lost_particles": sum(int(r.lost_particles) for r in cache.values()) + extra_lost,
         "n_particles": int(n_particles),

@@ -143,12 +143,12 @@ def multiple_reflection_share(mesh, atm, surface, n_particles: int, seed: int = 
                               single_hit: Callable | None = None, face_part=None, run=None, **run_kw) -> dict:
     """Drag with all reflections traced vs drag counting only each molecule's first hit (shading kept).
 
-    single_hit: None -> the same DSMC (same seed, same particles) stopped after the first reflection
-    (`max_reflections=1`); the two runs share every first hit, so their per-batch difference gives a tight
-    error bar on the multiple-reflection drag. With `variance_reduction` in run_kw the first-hit run's
-    strata pilot traces with the full run's cap (`pilot_max_reflections`), so both runs inject the same
-    particles and the pairing holds; its `wall` tally of the first hit is the conditional mean given the
-    incoming velocity, so the first-hit drag stays unbiased (docs/appendages.md, Variance reduction). Or a callable `single_hit(mesh) -> drag_N` (e.g. the exact
+    single_hit: None -> the same DSMC (same seed, same particles) stopped after the first reflection: one
+    run, `run(..., first_hits=True)`, whose `first_hit` result is the run with `max_reflections=1` (and, with
+    `variance_reduction` in run_kw, the full run's strata pilot) in every number; the two share every first
+    hit, so their per-batch difference gives a tight error bar on the multiple-reflection drag. The `wall`
+    technique tallies the first hit's conditional mean given the incoming velocity, so the first-hit drag
+    stays unbiased (docs/appendages.md, Variance reduction). Or a callable `single_hit(mesh) -> drag_N` (e.g. the exact
     shaded panel model, `lambda m: vleo.aero.panel_loads(m, atm, surface, aoa_deg, shading="on").drag_N`,
     as `vleo.study.appendage_study.run_case` does), whose error is taken as zero. The panel model shades
     along the free-stream direction only (no thermal spread of the shadow), so the two single-hit
@@ -163,20 +163,15 @@ def multiple_reflection_share(mesh, atm, surface, n_particles: int, seed: int = 
     mr_share = mr_drag / drag, multiple_reflection_fraction (of hitting particles)."""
     if run is None:
         from vleo.dsmc.api import run_dsmc as run
-    full = run(mesh, atm, surface, n_particles, seed=seed, aoa_deg=aoa_deg, **run_kw)
+    paired = single_hit is None  # one run tallies both: all reflections, and the first hits alone
+    full = run(mesh, atm, surface, n_particles, seed=seed, aoa_deg=aoa_deg, **run_kw,
+               **({"first_hits": True} if paired else {}))
     out = {"drag_N": full.drag_N, "drag_stderr_N": full.drag_stderr_N, "cd": full.cd, "cd_stderr": full.cd_stderr,
            "a_ref_m2": full.a_ref_m2, "multiple_reflection_fraction": full.hits["multiple_reflection_fraction"],
            "hits_per_hitting_particle": full.hits["hits_per_hitting_particle"],
            "leaked_particles": full.leaked_particles, "lost_particles": full.lost_particles, "wall_s": full.wall_s}
-    if single_hit is None:
-        kw = dict(run_kw, max_reflections=1)
-        if run_kw.get("variance_reduction"):
-            # same strata counts as the full run (its pilot traced with the full run's cap), so the same
-            # particles and the same first hits: the pairing below holds with stratified injection too
-            from vleo.dsmc.api import DEFAULT_MAX_REFLECTIONS
-
-            kw["pilot_max_reflections"] = int(run_kw.get("max_reflections", DEFAULT_MAX_REFLECTIONS))
-        one = run(mesh, atm, surface, n_particles, seed=seed, aoa_deg=aoa_deg, **kw)
+    if paired:
+        one = full.first_hit
         diff = np.asarray(full.batch_drag_N) - np.asarray(one.batch_drag_N)
         out.update(single_hit_drag_N=one.drag_N, single_hit_drag_stderr_N=one.drag_stderr_N,
                    single_hit_source="dsmc max_reflections=1",
