@@ -86,6 +86,21 @@ def test_vertices_closer_than_the_merge_tolerance_are_one_in_first_occurrence_or
     assert np.array_equal(tm.vertices, v) and np.array_equal(tm.faces, f)
 
 
+def test_merged_vertices_of_a_shuffled_soup_are_trimeshs():
+    """3000 corners drawn from 400 points in random order, each moved by far less than the merge tolerance
+    (and some points differing only in their last coordinate): the vertices and faces of trimesh's merge."""
+    rng = np.random.default_rng(7)
+    pts = rng.normal(size=(400, 3)).round(3)
+    pts[200:, :2] = pts[:200, :2]  # equal x and y, another z: the sort must look at every column
+    drawn = rng.integers(0, 400, 3000)
+    corners = pts[drawn] + rng.uniform(-1e-11, 1e-11, (3000, 3))
+    v, f = merge_vertices(corners)
+    tm = trimesh.Trimesh(corners, np.arange(3000).reshape(-1, 3), process=False)
+    tm.merge_vertices()
+    assert len(v) == len(np.unique(pts[drawn], axis=0))  # one vertex per distinct point drawn
+    assert np.array_equal(tm.vertices, v) and np.array_equal(tm.faces, f)
+
+
 def test_other_files_keep_the_trimesh_route(stls, tmp_path):
     ascii_stl = tmp_path / "ascii.stl"
     ascii_stl.write_text(trimesh.exchange.stl.export_stl_ascii(trimesh.load_mesh(stls["reference"])))

@@ -51,12 +51,22 @@ def binary_stl_corners(data: bytes) -> np.ndarray | None:
 def merge_vertices(corners: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(vertices, faces) from a triangle soup's corners (3n, 3): positions equal to 1e-8 m are one vertex,
     numbered in order of first occurrence."""
-    keys = np.ascontiguousarray((corners * 10**MERGE_DIGITS).round().astype(np.int64))
-    rows = keys.view(np.dtype((np.void, keys.dtype.itemsize * 3))).ravel()
-    _, first, inverse = np.unique(rows, return_index=True, return_inverse=True)  # first: first occurrences
-    order = first.argsort()
-    faces = order.argsort()[inverse.reshape(-1)].reshape((-1, 3)).astype(np.int64)
-    return corners[first[order]], faces
+    keys = (corners * 10**MERGE_DIGITS).round().astype(np.int64)
+    # equal keys next to each other; lexsort is stable, so each run of equal keys starts at its first occurrence.
+    # Three integer columns sort faster than np.unique's rows of bytes (16 against 22-30 ms on a 31k-triangle
+    # study body), and the groups are the same, hence the same vertices and faces
+    by_key = np.lexsort((keys[:, 2], keys[:, 1], keys[:, 0]))
+    sorted_keys = keys[by_key]
+    head = np.empty(len(by_key), bool)
+    head[:1] = True
+    np.any(sorted_keys[1:] != sorted_keys[:-1], axis=1, out=head[1:])
+    first = by_key[head]  # each merged vertex's first corner
+    group = np.empty(len(by_key), np.int64)
+    group[by_key] = np.cumsum(head) - 1
+    order = first.argsort()  # vertices numbered in order of first occurrence
+    rank = np.empty_like(order)
+    rank[order] = np.arange(len(order))
+    return corners[first[order]], rank[group].reshape((-1, 3))
 
 
 def _unit_rows(vectors: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
