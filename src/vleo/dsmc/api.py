@@ -384,9 +384,10 @@ def _mean_err(a, batches):
 
 
 def _reduce(tm, atm, bvh, frame, a_ref_m2, tallies, field_rec, profile_rec, prof_edges, settings, t_start,
-            trace_s, face_groups=None) -> DsmcResult:
+            trace_s, face_groups=None, slice_area=None) -> DsmcResult:
     """Batch tallies -> DsmcResult: wind-frame forces and coefficients with error bars, surface, profile
-    and field maps, hit statistics and bookkeeping."""
+    and field maps, hit statistics and bookkeeping. slice_area: the profile slices' areas if already known
+    (a mesh's, flow direction's and edges' only)."""
     u, l_dir, s_dir = frame
     batches, n_total = settings.batches, settings.n_particles
     f_b = tallies.force.sum(axis=1)
@@ -406,7 +407,9 @@ def _reduce(tm, atm, bvh, frame, a_ref_m2, tallies, field_rec, profile_rec, prof
     surf = SurfaceTally(tm.triangles_center, tm.face_normals, tm.area_faces, per_face[:, :3], per_face[:, 3],
                         per_face[:, 4])
     prof_mean, prof_err = _mean_err(profile_rec.drag, batches)
-    profile = DragProfile(prof_edges, prof_mean, slice_areas(tm, u, prof_edges + profile_rec.s0), prof_err)
+    if slice_area is None:
+        slice_area = slice_areas(tm, u, prof_edges + profile_rec.s0)
+    profile = DragProfile(prof_edges, prof_mean, slice_area, prof_err)
     flow = None
     if field_rec.on:
         flow = FlowField.from_tally(field_rec.grid.sum(axis=0), field_rec.lo, field_rec.cell, field_rec.zlo,
@@ -592,7 +595,8 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface | CllSurface | None, n_part
                   trace_s, face_groups)
     if first_hits:
         one = _reduce(tm, atm, bvh, frame, a_ref_m2, hit1[0], field_rec, hit1[1], prof_edges,
-                      dataclasses.replace(settings, reflection_cap=1), t_start, trace_s, face_groups)
+                      dataclasses.replace(settings, reflection_cap=1), t_start, trace_s, face_groups,
+                      res.profile.area_m2)
         one.checks.wall_s = res.checks.wall_s  # one run made both
         res.first_hit = one
     return res
