@@ -98,8 +98,8 @@ def run_case(mesh, face_part, names, atm, surface, aoa_deg: float, n_particles: 
     """One appendage case: DSMC total drag, first-hit-only DSMC (paired, same particles) and the panel
     model (first hits, no noise), per-part drag, bare-body drag.
 
-    Error bars: drag and the multiple-reflection drag from the batches of one paired run (n_particles);
-    per-part drag (and per kind of part, summed per sample) from the same full run's independent samples
+    Error bars: drag and the multiple-reflection drag from the batches of one run (n_particles) and its paired
+    first-hit tally; per-part drag (and per kind of part, summed per sample) from the same run's independent samples
     (`run_dsmc(face_groups=...)`: one work slot each, 16 at 32 batches) when n_seeds is 0 / None, or, with
     n_seeds >= 2, from n_seeds extra independent runs of n_particles // n_seeds each (the study before
     issue 19's de-duplication; same expectation). Panel-model quantities are exact, so DSMC - panel
@@ -133,7 +133,7 @@ def run_case(mesh, face_part, names, atm, surface, aoa_deg: float, n_particles: 
 
     common = dict(seed=int(seed), aoa_deg=float(aoa_deg), run=cached_run, **kw)
     if not from_seeds:
-        common["face_groups"] = fp  # per-sample part forces of the full and the first-hit run
+        common["face_groups"] = fp  # per-sample part forces of the full and the first-hit tallies
     mr = multiple_reflection_share(mesh, atm, surface, int(n_particles), face_part=fp, **common)
     pl = panel(mesh, atm, surface, aoa_deg)  # after the first DSMC run: the panel model imports trimesh
 

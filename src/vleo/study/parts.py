@@ -155,7 +155,7 @@ def multiple_reflection_share(mesh, atm, surface, n_particles: int, seed: int = 
     references differ where shadows matter: see docs/appendages.md, Validation.
 
     face_part (labels per triangle, optional, DSMC single-hit only): also `part_mr_drag_N`, the change of
-    each part's drag from the re-hits, and, when both runs were made with `face_groups` (pass it in run_kw),
+    each part's drag from the re-hits, and, when the run was made with `face_groups` (pass it in run_kw),
     `part_mr_drag_samples_N` (samples, parts), the paired per-sample differences behind its error bar.
 
     Returns drag_N (+- stderr), single_hit_drag_N (+- stderr, 0 for a callable),
