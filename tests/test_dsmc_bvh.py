@@ -267,3 +267,28 @@ def test_leaf_root_is_the_only_child_of_row_zero():
     d = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [1.0, 0.0, 0.0]])
     t, tri = cast(bvh, o, d)
     assert np.allclose(t[:2], [1.5, 2.5]) and (tri[:2] >= 0).all() and tri[2] == -1
+
+
+def test_cast_rays_stores_each_ray_s_closest_hit_at_its_offset():
+    """`cast_rays` (the parallel kernels' block loop) gives `closest_hit`'s (t, triangle) of rays k0..k1-1,
+    stored from r0 on, and leaves the rest of the output alone."""
+    from vleo.dsmc.bvh import cast_rays
+
+    rng = np.random.default_rng(3)
+    mesh = trimesh.creation.icosphere(subdivisions=3, radius=1.0)
+    bvh = build_bvh(mesh.vertices, mesh.faces)
+    o = rng.uniform(-2, 2, (500, 3))
+    d = rng.normal(size=(500, 3))
+    d /= np.linalg.norm(d, axis=1)[:, None]
+    t_ref, tri_ref = cast(bvh, o, d)
+    assert 50 < (tri_ref >= 0).sum() < 450  # both hits and misses
+    rays = np.ascontiguousarray(np.hstack([o, d]))
+    k0, k1, r0 = 100, 400, 7
+    t_out, tri_out = np.full(320, -5.0), np.full(320, -5, np.int64)
+    stack, stack_t = np.empty(bvh.stack_size, np.int64), np.empty(bvh.stack_size)
+    cast_rays(rays, k0, k1, t_out, tri_out, r0, bvh.wide_rows, bvh.wide_codes, bvh.tris, bvh.tri_index, stack,
+              stack_t)
+    assert np.array_equal(t_out[r0:r0 + k1 - k0], t_ref[k0:k1])
+    assert np.array_equal(tri_out[r0:r0 + k1 - k0], tri_ref[k0:k1])
+    assert (t_out[:r0] == -5.0).all() and (t_out[r0 + k1 - k0:] == -5.0).all()
+    assert (tri_out[:r0] == -5).all() and (tri_out[r0 + k1 - k0:] == -5).all()

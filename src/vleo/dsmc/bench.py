@@ -15,7 +15,7 @@ from numba import njit, prange
 
 from vleo.dsmc._cache import apply_cache_policy
 from vleo.dsmc.api import blas_on_one_thread, run_dsmc
-from vleo.dsmc.bvh import build_bvh, closest_hit
+from vleo.dsmc.bvh import build_bvh, cast_rays
 from vleo.dsmc.claim import claim_next, new_counter
 from vleo.dsmc.injection import InjectionBox, allocate, face_fluxes, inject_particle
 from vleo.dsmc.records import Injection
@@ -55,6 +55,7 @@ def _cast_all(o, d, bvh, parts):
     """The first hit of each ray, blocks of rays claimed one at a time by `parts` workers (as the DSMC's own
     kernels: vleo.dsmc.claim)."""
     n = o.shape[0]
+    t = np.empty(n)
     hit = np.empty(n, np.int64)
     block = 4096
     n_blocks = (n + block - 1) // block
@@ -62,13 +63,16 @@ def _cast_all(o, d, bvh, parts):
     for _part in prange(parts):
         stack = np.empty(bvh.stack_size, np.int64)  # scratch per worker, not per ray
         stack_t = np.empty(bvh.stack_size)
+        rays = np.empty((block, 6))
         while True:
             j = claim_next(nxt)
             if j >= n_blocks:
                 break
-            for i in range(j * block, min(n, (j + 1) * block)):
-                _, hit[i] = closest_hit(o[i, 0], o[i, 1], o[i, 2], d[i, 0], d[i, 1], d[i, 2], np.inf, -1,
-                                        bvh.nodes, bvh.links, bvh.tris, bvh.order, stack, stack_t)
+            i0, i1 = j * block, min(n, (j + 1) * block)
+            for i in range(i0, i1):
+                rays[i - i0, 0], rays[i - i0, 1], rays[i - i0, 2] = o[i, 0], o[i, 1], o[i, 2]
+                rays[i - i0, 3], rays[i - i0, 4], rays[i - i0, 5] = d[i, 0], d[i, 1], d[i, 2]
+            cast_rays(rays, 0, i1 - i0, t, hit, i0, bvh.nodes, bvh.links, bvh.tris, bvh.order, stack, stack_t)
     return hit
 
 

@@ -386,8 +386,11 @@ def _order2(ta, ca, tb, cb):
 
 
 # error_model="numpy": divisions skip Python's zero check (no divisor here can be zero: det == 0 is
-# rejected before dividing, and the dominant component of a unit direction is >= 1/sqrt(3))
-@njit(cache=True, error_model="numpy")
+# rejected before dividing, and the dominant component of a unit direction is >= 1/sqrt(3)).
+# inline="always": a call passes its six arrays as ~50 scalar fields on the stack, 30 ns a ray (a ray that misses
+# the root box costs 19 ns inlined, 51 ns called; the same hits in every bit). Parallel kernels call `cast_rays`
+# instead: inlined into a parallel function, this body takes numba's parfor passes ~30 s more to compile
+@njit(cache=True, error_model="numpy", inline="always")
 def closest_hit(ox, oy, oz, dx, dy, dz, tmax, skip, rows, codes, tris, order, stack, stack_t):
     """Nearest triangle hit by the ray o + t d, 0 < t < tmax, ignoring triangle `skip` (the one the ray
     leaves from). Watertight: a ray through a shared edge or vertex hits at least one of its triangles.
@@ -483,3 +486,14 @@ def closest_hit(ox, oy, oz, dx, dy, dz, tmax, skip, rows, codes, tris, order, st
             if stack_t[sp] <= best_t:
                 code = stack[sp]
                 break
+
+
+@njit(cache=True, error_model="numpy")
+def cast_rays(rays, k0, k1, t_out, tri_out, r0, rows, codes, tris, order, stack, stack_t):
+    """`closest_hit` (no tmax, no skipped triangle) of rays k0 .. k1 - 1 of `rays` ((n, 6): origin, unit
+    direction), stored at t_out[r0 + k - k0], tri_out[r0 + k - k0]: the loop that parallel kernels call per block
+    of rays, with `closest_hit` inlined here and not in them."""
+    for k in range(k0, k1):
+        t_out[r0 + k - k0], tri_out[r0 + k - k0] = closest_hit(rays[k, 0], rays[k, 1], rays[k, 2], rays[k, 3],
+                                                               rays[k, 4], rays[k, 5], np.inf, -1, rows, codes,
+                                                               tris, order, stack, stack_t)

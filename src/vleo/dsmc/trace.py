@@ -17,7 +17,7 @@ the number of threads. `trace_slot` does one slot's share of a call."""
 import numpy as np
 from numba import get_num_threads, njit, prange
 
-from vleo.dsmc.bvh import closest_hit
+from vleo.dsmc.bvh import cast_rays, closest_hit
 from vleo.dsmc.claim import claim_next, new_counter
 from vleo.dsmc.cll import reflect_cll
 from vleo.dsmc.injection import flux_normal_drift, flux_normal_weights, inject_in_cell_w
@@ -358,11 +358,8 @@ def cast_in_order(pv, perm, bvh, parts):
                 _, _, dx, dy, dz = flight_direction(pv[q, 3], pv[q, 4], pv[q, 5])
                 rays[r - r0, 0], rays[r - r0, 1], rays[r - r0, 2] = pv[q, 0], pv[q, 1], pv[q, 2]
                 rays[r - r0, 3], rays[r - r0, 4], rays[r - r0, 5] = dx, dy, dz
-            for r in range(r0, r1):
-                k = r - r0
-                t_cast[r], tri_cast[r] = closest_hit(rays[k, 0], rays[k, 1], rays[k, 2], rays[k, 3], rays[k, 4],
-                                                     rays[k, 5], np.inf, -1, bvh.nodes, bvh.links, bvh.tris,
-                                                     bvh.order, stack, stack_t)
+            cast_rays(rays, 0, r1 - r0, t_cast, tri_cast, r0, bvh.nodes, bvh.links, bvh.tris, bvh.order, stack,
+                      stack_t)
     return t_cast, tri_cast
 
 

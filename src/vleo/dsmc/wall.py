@@ -22,7 +22,9 @@ def tangent_basis(nx, ny, nz):
     return (1.0 + sign * nx * nx * a, sign * b, -sign * nx), (b, sign + ny * ny * a, -ny)
 
 
-@njit(cache=True)
+# inline="always": inlined into the tracing kernel, not called per hit (5 % of the icosphere's tracing after the
+# first flights)
+@njit(cache=True, inline="always")
 def reflect(vx, vy, vz, nx, ny, nz, g, alpha_t, c_wall, state):
     """Velocity after one wall hit (n: outward unit normal, v.n < 0 on arrival) and the counter."""
     u, state = next_uniform(state)
