@@ -49,8 +49,7 @@ def _unit_disk(state):
             return p, q, s, state
 
 
-# inline="always": inlined into the tracing kernel, not called per hit (5 % of the icosphere's tracing after the
-# first flights)
+# inline="always": inlined into the tracing kernel, not called per hit, as wall.reflect is
 @njit(cache=True, inline="always")
 def reflect_cll(vx, vy, vz, nx, ny, nz, alpha_n, sigma_t, c_wall, state):
     """Velocity after one CLL wall hit (n: outward unit normal, v.n < 0 on arrival) and the counter.
