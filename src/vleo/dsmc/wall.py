@@ -22,8 +22,8 @@ def tangent_basis(nx, ny, nz):
     return (1.0 + sign * nx * nx * a, sign * b, -sign * nx), (b, sign + ny * ny * a, -ny)
 
 
-# inline="always": inlined into the tracing kernel, not called per hit (5 % of the icosphere's tracing after the
-# first flights)
+# inline="always": inlined into the tracing kernel, not called per hit, as bvh.closest_hit is (icosphere 6's tracing
+# after the first flights: 131.9 against 138.6 ms in one A/B, 123.7 against 121.7 ms in another: within the noise)
 @njit(cache=True, inline="always")
 def reflect(vx, vy, vz, nx, ny, nz, g, alpha_t, c_wall, state):
     """Velocity after one wall hit (n: outward unit normal, v.n < 0 on arrival) and the counter."""
