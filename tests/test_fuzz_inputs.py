@@ -70,7 +70,7 @@ OPTIONS = {
     },
     "bench": {
         "--particles": (INT, 10000, 1e10, False, False), "--threads": (INT, 1, numba.config.NUMBA_NUM_THREADS, False, False),
-        "--sphere-subdivisions": (INT, 1, 7, False, False),
+        "--sphere-subdivisions": (INT, 1, 7, False, False), "--repeats": (INT, 1, 100, False, False),
         "--out": ("str", ["DIRPATH", "UNDERFILE"]),
     },
 }

@@ -14,6 +14,8 @@ def add_parser(sub):
     p.add_argument("--sphere-subdivisions", type=int, default=6, help="icosphere level (6: 81920 triangles)")
     p.add_argument("--no-convex-shortcut", action="store_true",
                    help="cast the exit ray after a reflection even on convex bodies (every ray the physics needs)")
+    p.add_argument("--repeats", type=int, default=5,
+                   help="timed runs per mesh, each a DSMC run followed by Embree casting the same rays")
     p.add_argument("--out", default=None, help="write the figures as JSON")
     p.set_defaults(func=run)
 
@@ -27,12 +29,14 @@ def run(args) -> int:
         raise VleoInputError(f"--particles must be >= 10000 for a meaningful benchmark, got {args.particles}")
     pf.number("--particles", args.particles, 10_000, 1e10)
     pf.number("--threads", args.threads, 1, numba.config.NUMBA_NUM_THREADS)
+    if not 1 <= args.repeats <= 100:
+        raise VleoInputError(f"--repeats must be in 1..100, got {args.repeats}")
     if not 1 <= args.sphere_subdivisions <= 7:
         raise VleoInputError(f"--sphere-subdivisions must be in 1..7, got {args.sphere_subdivisions}")
     outputs = pf.OutputSet("bench", {}, {"--out": args.out})
     with outputs:
         rows = run_benchmark(args.particles, args.threads, args.sphere_subdivisions,
-                             convex_shortcut=not args.no_convex_shortcut)
+                             convex_shortcut=not args.no_convex_shortcut, repeats=args.repeats)
         print(markdown(rows))
         if args.out:
             write_json(outputs.path("--out"), rows)

@@ -95,7 +95,7 @@ def injection_rays(mesh, atm: Atmosphere, n: int, seed: int = 0, aoa_deg: float 
 # numpy product (the ray setup, trimesh's ray queries), and that spinning is counted in the process CPU of
 # whatever is timed next, the DSMC or Embree (docs/speed.md, seventh round)
 @blas_on_one_thread
-def bench_mesh(name, mesh, n_particles: int, threads: int, surface: Surface, repeats: int = 3,
+def bench_mesh(name, mesh, n_particles: int, threads: int, surface: Surface, repeats: int = 5,
                convex_shortcut: bool = True) -> dict:
     atm = Atmosphere.paper_350km()
     bvh = build_bvh(mesh.vertices, mesh.faces)
@@ -108,18 +108,18 @@ def bench_mesh(name, mesh, n_particles: int, threads: int, surface: Surface, rep
         c0 = time.process_time()
         run_dsmc(mesh, atm, surface, 10_000, seed=0, threads=threads, bvh=bvh, convex_shortcut=convex_shortcut)
         setup_cpu = min(setup_cpu, time.process_time() - c0)
-    best = None
-    dsmc_cpu = np.inf
-    for r in range(repeats):
+
+    # every timed run has seed 0: the same work each time (a run's numbers do not depend on the thread count)
+    def dsmc_run():
         c0 = time.process_time()
-        res = run_dsmc(mesh, atm, surface, n_particles, seed=r, threads=threads, bvh=bvh,
+        res = run_dsmc(mesh, atm, surface, n_particles, seed=0, threads=threads, bvh=bvh,
                        convex_shortcut=convex_shortcut)
-        dsmc_cpu = min(dsmc_cpu, time.process_time() - c0 - setup_cpu)
-        if best is None or res.trace_s < best.trace_s:
-            best = res
-    # the rays the physics needs: each particle's first flight and one flight after every reflection
-    # (the convex shortcut skips casting the last ones; `rays_cast` says how many were cast)
-    rays = best.n_particles + best.hits["total_hits"] - best.reflection_cap_hits - best.leaked_particles
+        return res, time.process_time() - c0 - setup_cpu
+
+    # the rays the physics needs: each particle's first flight and one flight after every reflection (the
+    # convex shortcut skips casting the last ones; `rays_cast` says how many were cast)
+    first, _ = dsmc_run()
+    rays = first.n_particles + first.hits["total_hits"] - first.reflection_cap_hits - first.leaked_particles
     o, d = injection_rays(mesh, atm, rays, seed=1)
     old = numba.get_num_threads()
     numba.set_num_threads(threads)
@@ -130,24 +130,37 @@ def bench_mesh(name, mesh, n_particles: int, threads: int, surface: Surface, rep
         own_s = time.perf_counter() - t0
     finally:
         numba.set_num_threads(old)
-    embree_s = None
-    embree_hit = None
+    caster = None
     try:
         from trimesh.ray.ray_pyembree import RayMeshIntersector
 
         caster = RayMeshIntersector(mesh)
         caster.intersects_first(o[:1000], d[:1000])  # builds the scene
-        embree_s = embree_cpu = np.inf
-        for _ in range(repeats):
-            t0, c0 = time.perf_counter(), time.process_time()
-            embree_hit = caster.intersects_first(o, d)
-            embree_s = min(embree_s, time.perf_counter() - t0)
-            embree_cpu = min(embree_cpu, time.process_time() - c0)
+        # one untimed cast of all the rays: the first one or two full-size casts of a process ran 1.3-2x slower
+        # (their arrays' first pages, embreex's buffers), which a paired ratio would count against Embree
+        caster.intersects_first(o, d)
     except ImportError:
         pass
+    # The DSMC's runs and Embree's casts alternate, one of each per repeat: on a shared VM a core's speed drifts
+    # by up to 20 % over tens of seconds (a fixed scalar loop timed between runs moves with the DSMC's time:
+    # docs/speed.md, fifteenth round), and a block of DSMC runs followed by a block of Embree casts, as before,
+    # timed the two in different phases of the host. `dsmc_over_embree_paired` is the median over the repeats
+    # of the ratio within each pair, the figure that such drift disturbs least.
+    best, dsmc_cpu, embree_s, embree_cpu, embree_hit, pair_ratios = None, np.inf, np.inf, np.inf, None, []
+    for _ in range(repeats):
+        res, cpu = dsmc_run()
+        dsmc_cpu = min(dsmc_cpu, cpu)
+        if best is None or res.trace_s < best.trace_s:
+            best = res
+        if caster is not None:
+            t0, c0 = time.perf_counter(), time.process_time()
+            embree_hit = caster.intersects_first(o, d)
+            wall = time.perf_counter() - t0
+            embree_s, embree_cpu = min(embree_s, wall), min(embree_cpu, time.process_time() - c0)
+            pair_ratios.append(res.trace_s / wall)
     out = {
         "mesh": name, "triangles": len(mesh.faces), "bvh_nodes": bvh.n_nodes, "bvh_depth": bvh.depth(),
-        "threads": threads, "particles": best.n_particles, "rays": int(rays),
+        "threads": threads, "particles": best.n_particles, "rays": int(rays), "repeats": repeats,
         "dsmc_s": best.trace_s, "dsmc_cpu_s": dsmc_cpu, "dsmc_particles_per_s": best.n_particles / best.trace_s,
         "dsmc_rays_per_s": rays / best.trace_s, "rays_cast": best.hits["rays_cast"],
         "convex_shortcut": best.convex_shortcut,
@@ -155,17 +168,20 @@ def bench_mesh(name, mesh, n_particles: int, threads: int, surface: Surface, rep
         "hit_fraction_first_rays": float((own_hit >= 0).mean()),
         "hits_per_particle": best.hits["hits_per_particle"],
     }
-    if embree_s is not None:
+    if caster is not None:
         out |= {"embree_s": embree_s, "embree_rays_per_s": rays / embree_s,
                 "embree_threads": "1 (embreex casts serially)",
-                "dsmc_over_embree": best.trace_s / embree_s, "embree_cpu_s": embree_cpu,
-                "dsmc_cpu_over_embree_cpu": dsmc_cpu / embree_cpu,
+                "dsmc_over_embree": best.trace_s / embree_s,
+                "dsmc_over_embree_paired": float(np.median(pair_ratios)),
+                "dsmc_over_embree_pairs": [float(x) for x in pair_ratios],
+                "embree_cpu_s": embree_cpu, "dsmc_cpu_over_embree_cpu": dsmc_cpu / embree_cpu,
                 "hit_agreement_with_embree": float((embree_hit >= 0).mean() and ((embree_hit >= 0) == (own_hit >= 0)).mean())}
     return out
 
 
 def run_benchmark(n_particles: int = 1_000_000, threads: int = 2, sphere_subdivisions: int = 6,
-                  alpha_t: float = 0.95, g: float = 0.95, convex_shortcut: bool = True) -> list[dict]:
+                  alpha_t: float = 0.95, g: float = 0.95, convex_shortcut: bool = True,
+                  repeats: int = 5) -> list[dict]:
     surface = Surface(alpha_t, g)
     try:  # the study's reference body, as the workflow meshes it
         from vleo.geometry.build import reference_body
@@ -178,7 +194,7 @@ def run_benchmark(n_particles: int = 1_000_000, threads: int = 2, sphere_subdivi
     meshes = [(ref_name, ref),
               (f"icosphere subdiv {sphere_subdivisions}",
                trimesh.creation.icosphere(subdivisions=sphere_subdivisions, radius=0.25))]
-    return [bench_mesh(name, m, n_particles, threads, surface, convex_shortcut=convex_shortcut)
+    return [bench_mesh(name, m, n_particles, threads, surface, repeats=repeats, convex_shortcut=convex_shortcut)
             for name, m in meshes]
 
 
@@ -187,6 +203,7 @@ def markdown(rows: list[dict]) -> str:
             ("rays_cast", "{:.3g}"),
             ("dsmc_s", "{:.3f}"), ("dsmc_particles_per_s", "{:.3g}"), ("dsmc_rays_per_s", "{:.3g}"),
             ("bvh_rays_per_s", "{:.3g}"), ("embree_rays_per_s", "{:.3g}"), ("dsmc_over_embree", "{:.2f}"),
+            ("dsmc_over_embree_paired", "{:.2f}"),
             ("dsmc_cpu_s", "{:.3f}"), ("embree_cpu_s", "{:.3f}"), ("dsmc_cpu_over_embree_cpu", "{:.2f}")]
     head = "| " + " | ".join(c for c, _ in cols) + " |"
     sep = "|" + "---|" * len(cols)
