@@ -8,7 +8,10 @@ Embree casting as many rays as that run needs (the same rays every round).
 Where the DSMC's time jumps and Embree's jumps with it, the DSMC/Embree ratio stays put: the spread is the host's,
 not the code's. That is why `vleo bench` alternates its DSMC runs with Embree's casts and reports the paired
 ratio (`dsmc_over_embree_paired`). Where the loop stays put while both jump, the clock did not change: something
-else took the core's shared resources (on a VM, most likely another guest on the core's second hardware thread)."""
+else took the core's shared resources (on a VM, most likely another guest on the core's second hardware thread).
+Where Embree alone jumps every few rounds, that is its own buffers' pages touched anew (glibc hands them back to
+the system between calls); `MALLOC_MMAP_THRESHOLD_=4000000000 MALLOC_TRIM_THRESHOLD_=4000000000` before the
+command shows it by removing the jumps."""
 
 from __future__ import annotations
 

@@ -136,8 +136,8 @@ def bench_mesh(name, mesh, n_particles: int, threads: int, surface: Surface, rep
 
         caster = RayMeshIntersector(mesh)
         caster.intersects_first(o[:1000], d[:1000])  # builds the scene
-        # one untimed cast of all the rays: the first one or two full-size casts of a process ran 1.3-2x slower
-        # (their arrays' first pages, embreex's buffers), which a paired ratio would count against Embree
+        # one untimed cast of all the rays: the first full-size casts of a process ran 1.3-2x slower (first
+        # touches of their buffers' pages), which a paired ratio would count against Embree
         caster.intersects_first(o, d)
     except ImportError:
         pass
@@ -145,7 +145,11 @@ def bench_mesh(name, mesh, n_particles: int, threads: int, surface: Surface, rep
     # by up to 20 % over tens of seconds (a fixed scalar loop timed between runs moves with the DSMC's time:
     # docs/speed.md, fifteenth round), and a block of DSMC runs followed by a block of Embree casts, as before,
     # timed the two in different phases of the host. `dsmc_over_embree_paired` is the median over the repeats
-    # of the ratio within each pair, the figure that such drift disturbs least.
+    # of the ratio within each pair, the figure that such drift disturbs least. Embree's casts are slower in a
+    # pattern of their own: every third cast of 1.7e6 rays took 1.6-2.2x the others, because glibc had handed
+    # the last call's buffers back to the system and their pages were touched anew (with MALLOC_MMAP_THRESHOLD_
+    # and MALLOC_TRIM_THRESHOLD_ set high the pattern went away). The minimum leaves those casts out, and so does
+    # the median while fewer than half of the casts are slowed.
     best, dsmc_cpu, embree_s, embree_cpu, embree_hit, pair_ratios = None, np.inf, np.inf, np.inf, None, []
     for _ in range(repeats):
         res, cpu = dsmc_run()
