@@ -16,7 +16,6 @@ command shows it by removing the jumps."""
 from __future__ import annotations
 
 import argparse
-import json
 import time
 
 import numba
@@ -27,6 +26,7 @@ from vleo.dsmc.api import blas_on_one_thread, run_dsmc
 from vleo.dsmc.bench import injection_rays
 from vleo.dsmc.bvh import build_bvh
 from vleo.geometry.build import reference_body
+from vleo.io import write_json
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.surface import Surface
 
@@ -85,8 +85,7 @@ def main(argv=None) -> int:
           f"Embree {spread(col['embree_s']):.1%}, DSMC/Embree {spread(col['dsmc_s'] / col['embree_s']):.1%}; "
           f"median DSMC/Embree {np.median(col['dsmc_s'] / col['embree_s']):.2f}")
     if args.json:
-        with open(args.json, "w") as f:
-            json.dump(rows, f, indent=1)
+        write_json(args.json, rows)
     return 0
 
 
