@@ -33,7 +33,7 @@ def main(argv=None):
     from trimesh.ray.ray_pyembree import RayMeshIntersector
 
     from vleo.dsmc.api import run_dsmc
-    from vleo.dsmc.bench import injection_rays
+    from vleo.dsmc.bench import injection_rays, rays_needed
     from vleo.dsmc.bvh import build_bvh
     from vleo.geometry.build import reference_body
     from vleo.physics.atmosphere import Atmosphere
@@ -55,7 +55,7 @@ def main(argv=None):
                 c.append(time.process_time() - c0)
             setup[k] = min(c)
         res0 = run_dsmc(mesh, atm, surf, n, seed=0, threads=th, bvh=trees["after (SAH leaves <= 12)"])
-        rays = res0.n_particles + res0.hits["total_hits"] - res0.reflection_cap_hits - res0.leaked_particles
+        rays = rays_needed(res0)
         o, d = injection_rays(mesh, atm, rays, seed=1)
         caster = RayMeshIntersector(mesh)
         caster.intersects_first(o[:1000], d[:1000])

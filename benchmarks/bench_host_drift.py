@@ -23,7 +23,7 @@ import numpy as np
 from numba import njit
 
 from vleo.dsmc.api import blas_on_one_thread, run_dsmc
-from vleo.dsmc.bench import injection_rays
+from vleo.dsmc.bench import injection_rays, rays_needed
 from vleo.dsmc.bvh import build_bvh
 from vleo.geometry.build import reference_body
 from vleo.io import write_json
@@ -57,7 +57,7 @@ def main(argv=None) -> int:
     try:
         from trimesh.ray.ray_pyembree import RayMeshIntersector
 
-        rays = res.n_particles + res.hits["total_hits"] - res.reflection_cap_hits - res.leaked_particles
+        rays = rays_needed(res)
         o, d = injection_rays(mesh, atm, rays, seed=1)
         caster = RayMeshIntersector(mesh)
         caster.intersects_first(o, d)

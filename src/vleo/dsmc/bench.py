@@ -91,6 +91,13 @@ def injection_rays(mesh, atm: Atmosphere, n: int, seed: int = 0, aoa_deg: float 
     return _injection_rays(n, np.uint64(seed), inj, np.asarray(atm.thermal_speeds, float))
 
 
+def rays_needed(res) -> int:
+    """The rays a DSMC run's physics needs: each particle's first flight and one flight after every reflection
+    (hits that end at the reflection cap and leaked particles fly no further). The convex shortcut skips casting
+    the exit rays; `rays_cast` says how many were cast."""
+    return int(res.n_particles + res.hits["total_hits"] - res.reflection_cap_hits - res.leaked_particles)
+
+
 # BLAS on one thread throughout, not only inside run_dsmc: OpenBLAS's workers spin for ~0.1 s after each large
 # numpy product (the ray setup, trimesh's ray queries), and that spinning is counted in the process CPU of
 # whatever is timed next, the DSMC or Embree (docs/speed.md, seventh round)
@@ -116,10 +123,8 @@ def bench_mesh(name, mesh, n_particles: int, threads: int, surface: Surface, rep
                        convex_shortcut=convex_shortcut)
         return res, time.process_time() - c0 - setup_cpu
 
-    # the rays the physics needs: each particle's first flight and one flight after every reflection (the
-    # convex shortcut skips casting the last ones; `rays_cast` says how many were cast)
     first, _ = dsmc_run()
-    rays = first.n_particles + first.hits["total_hits"] - first.reflection_cap_hits - first.leaked_particles
+    rays = rays_needed(first)
     o, d = injection_rays(mesh, atm, rays, seed=1)
     old = numba.get_num_threads()
     numba.set_num_threads(threads)
@@ -141,10 +146,10 @@ def bench_mesh(name, mesh, n_particles: int, threads: int, surface: Surface, rep
         caster.intersects_first(o, d)
     except ImportError:
         pass
-    # The DSMC's runs and Embree's casts alternate, one of each per repeat: on a shared VM a core's speed drifts
-    # by up to 20 % over tens of seconds (a fixed scalar loop timed between runs moves with the DSMC's time:
-    # docs/speed.md, fifteenth round), and a block of DSMC runs followed by a block of Embree casts, as before,
-    # timed the two in different phases of the host. `dsmc_over_embree_paired` is the median over the repeats
+    # The DSMC's runs and Embree's casts alternate, one of each per repeat: on a shared VM a core's speed moves by
+    # tens of per cent for tens of seconds (benchmarks/bench_host_drift.py once caught the DSMC 40 % slower for
+    # twenty rounds while a fixed serial loop moved 5 %: docs/speed.md, fifteenth round), and a block of DSMC
+    # runs followed by a block of Embree casts, as before, timed the two in different phases of the host. `dsmc_over_embree_paired` is the median over the repeats
     # of the ratio within each pair, the figure that such drift disturbs least. Embree's casts are slower in a
     # pattern of their own: every third cast of 1.7e6 rays took 1.6-2.2x the others, because glibc had handed
     # the last call's buffers back to the system and their pages were touched anew (with MALLOC_MMAP_THRESHOLD_
@@ -164,7 +169,7 @@ def bench_mesh(name, mesh, n_particles: int, threads: int, surface: Surface, rep
             pair_ratios.append(res.trace_s / wall)
     out = {
         "mesh": name, "triangles": len(mesh.faces), "bvh_nodes": bvh.n_nodes, "bvh_depth": bvh.depth(),
-        "threads": threads, "particles": best.n_particles, "rays": int(rays), "repeats": repeats,
+        "threads": threads, "particles": best.n_particles, "rays": rays, "repeats": repeats,
         "dsmc_s": best.trace_s, "dsmc_cpu_s": dsmc_cpu, "dsmc_particles_per_s": best.n_particles / best.trace_s,
         "dsmc_rays_per_s": rays / best.trace_s, "rays_cast": best.hits["rays_cast"],
         "convex_shortcut": best.convex_shortcut,
