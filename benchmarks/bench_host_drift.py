@@ -23,7 +23,7 @@ import numpy as np
 from numba import njit
 
 from vleo.dsmc.api import blas_on_one_thread, run_dsmc
-from vleo.dsmc.bench import injection_rays, rays_needed
+from vleo.dsmc.bench import embree_caster, injection_rays, rays_needed
 from vleo.dsmc.bvh import build_bvh
 from vleo.geometry.build import reference_body
 from vleo.io import write_json
@@ -53,16 +53,9 @@ def main(argv=None) -> int:
     bvh = build_bvh(mesh.vertices, mesh.faces)
     res = run_dsmc(mesh, atm, surface, args.particles, seed=0, threads=1, bvh=bvh)
     fixed_loop(10)
-    caster = None
-    try:
-        from trimesh.ray.ray_pyembree import RayMeshIntersector
-
-        rays = rays_needed(res)
-        o, d = injection_rays(mesh, atm, rays, seed=1)
-        caster = RayMeshIntersector(mesh)
-        caster.intersects_first(o, d)
-        caster.intersects_first(o, d)
-    except ImportError:
+    o, d = injection_rays(mesh, atm, rays_needed(res), seed=1)
+    caster = embree_caster(mesh, o, d)
+    if caster is None:
         print("embreex is not installed: the Embree column is left out")
     rows = []
     print(f"{'round':>5} {'loop_s':>7} {'dsmc_s':>7} {'embree_s':>8} {'dsmc/loop':>9} {'dsmc/embree':>11}", flush=True)

@@ -29,8 +29,7 @@ def run(args) -> int:
         raise VleoInputError(f"--particles must be >= 10000 for a meaningful benchmark, got {args.particles}")
     pf.number("--particles", args.particles, 10_000, 1e10)
     pf.number("--threads", args.threads, 1, numba.config.NUMBA_NUM_THREADS)
-    if not 1 <= args.repeats <= 100:
-        raise VleoInputError(f"--repeats must be in 1..100, got {args.repeats}")
+    pf.number("--repeats", args.repeats, 1, 100)
     if not 1 <= args.sphere_subdivisions <= 7:
         raise VleoInputError(f"--sphere-subdivisions must be in 1..7, got {args.sphere_subdivisions}")
     outputs = pf.OutputSet("bench", {}, {"--out": args.out})

@@ -98,6 +98,18 @@ def rays_needed(res) -> int:
     return int(res.n_particles + res.hits["total_hits"] - res.reflection_cap_hits - res.leaked_particles)
 
 
+def embree_caster(mesh, o, d):
+    """trimesh + embreex's caster for `mesh`, its scene built and the rays (o, d) cast once untimed (the first
+    full-size casts of a process ran 1.3-2x slower: first touches of their buffers' pages); None without embreex."""
+    try:
+        from trimesh.ray.ray_pyembree import RayMeshIntersector
+    except ImportError:
+        return None
+    caster = RayMeshIntersector(mesh)
+    caster.intersects_first(o, d)
+    return caster
+
+
 # BLAS on one thread throughout, not only inside run_dsmc: OpenBLAS's workers spin for ~0.1 s after each large
 # numpy product (the ray setup, trimesh's ray queries), and that spinning is counted in the process CPU of
 # whatever is timed next, the DSMC or Embree (docs/speed.md, seventh round)
@@ -123,7 +135,7 @@ def bench_mesh(name, mesh, n_particles: int, threads: int, surface: Surface, rep
                        convex_shortcut=convex_shortcut)
         return res, time.process_time() - c0 - setup_cpu
 
-    first, _ = dsmc_run()
+    first, _ = dsmc_run()  # untimed: the full-size warm-up, and the run whose rays Embree casts
     rays = rays_needed(first)
     o, d = injection_rays(mesh, atm, rays, seed=1)
     old = numba.get_num_threads()
@@ -135,22 +147,13 @@ def bench_mesh(name, mesh, n_particles: int, threads: int, surface: Surface, rep
         own_s = time.perf_counter() - t0
     finally:
         numba.set_num_threads(old)
-    caster = None
-    try:
-        from trimesh.ray.ray_pyembree import RayMeshIntersector
-
-        caster = RayMeshIntersector(mesh)
-        caster.intersects_first(o[:1000], d[:1000])  # builds the scene
-        # one untimed cast of all the rays: the first full-size casts of a process ran 1.3-2x slower (first
-        # touches of their buffers' pages), which a paired ratio would count against Embree
-        caster.intersects_first(o, d)
-    except ImportError:
-        pass
+    caster = embree_caster(mesh, o, d)
     # The DSMC's runs and Embree's casts alternate, one of each per repeat: on a shared VM a core's speed moves by
     # tens of per cent for tens of seconds (benchmarks/bench_host_drift.py once caught the DSMC 40 % slower for
     # twenty rounds while a fixed serial loop moved 5 %: docs/speed.md, fifteenth round), and a block of DSMC
-    # runs followed by a block of Embree casts, as before, timed the two in different phases of the host. `dsmc_over_embree_paired` is the median over the repeats
-    # of the ratio within each pair, the figure that such drift disturbs least. Embree's casts are slower in a
+    # runs followed by a block of Embree casts, as before, timed the two in different phases of the host.
+    # `dsmc_over_embree_paired` is the median over the repeats of the ratio within each pair, the figure that
+    # such drift disturbs least. Embree's casts are slower in a
     # pattern of their own: every third cast of 1.7e6 rays took 1.6-2.2x the others, because glibc had handed
     # the last call's buffers back to the system and their pages were touched anew (with MALLOC_MMAP_THRESHOLD_
     # and MALLOC_TRIM_THRESHOLD_ set high the pattern went away). The minimum leaves those casts out, and so does
