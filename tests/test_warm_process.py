@@ -4,14 +4,17 @@ means the job runs in its own process. (The workflow's outputs with and without 
 
 import os
 import signal
+import stat
 import subprocess
 import sys
 import textwrap
 import time
+import types
 from pathlib import Path
 
 import pytest
 
+from vleo.study import warm_process
 from vleo.study.warm_process import CHILD_ENV, SOCKET_ENV, wait_ready
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -20,15 +23,21 @@ PRELOAD_FOR_TEST = "numpy"  # the server's preload list is a parameter; the mech
 
 @pytest.fixture(scope="module")
 def server(tmp_path_factory):
-    sock = str(tmp_path_factory.mktemp("warm") / "w.sock")
-    code = (f"import vleo.study.warm_process as w; w.serve({sock!r}, {os.getpid()}, modules=({PRELOAD_FOR_TEST!r},))")
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(ROOT / "src"), os.environ.get("PYTHONPATH", "")]))
-    proc = subprocess.Popen([sys.executable, "-c", code], env=env)
+    directory = tmp_path_factory.mktemp("warm")
+    directory.chmod(0o700)
+    sock, proc = _start_server(directory / "w.sock")
     assert wait_ready(sock, 60), "the warm process did not start listening"
     yield sock
     proc.terminate()
     proc.wait(timeout=10)
     assert not os.path.exists(sock)  # it removes its socket when it stops
+
+
+def _start_server(sock, owner_uid=None, umask=None, **popen):
+    code = (f"import os, vleo.study.warm_process as w; {'' if umask is None else f'os.umask({umask}); '}"
+            f"w.serve({str(sock)!r}, {os.getpid()}, modules=({PRELOAD_FOR_TEST!r},), owner_uid={owner_uid!r})")
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(ROOT / "src"), os.environ.get("PYTHONPATH", "")]))
+    return str(sock), subprocess.Popen([sys.executable, "-c", code], env=env, **popen)
 
 
 def _job(tmp_path, body: str) -> Path:
@@ -149,3 +158,70 @@ def test_the_dsmc_kernels_load_without_starting_numba_threads():
     res = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=300)
     assert res.returncode == 0, res.stderr[-2000:]
     assert res.stdout.split()[-1] == "False"
+
+
+def test_the_socket_is_the_owners_alone_whatever_the_umask(tmp_path):
+    """Under umask 002 the socket is still 0600 in its 0700 directory."""
+    tmp_path.chmod(0o700)
+    sock, proc = _start_server(tmp_path / "w.sock", umask=0o002)
+    try:
+        assert wait_ready(sock, 60)
+        assert stat.S_IMODE(os.stat(sock).st_mode) == 0o600
+    finally:
+        proc.terminate()
+        proc.wait(timeout=10)
+
+
+def test_no_server_in_a_directory_others_can_enter(tmp_path):
+    tmp_path.chmod(0o755)
+    sock, proc = _start_server(tmp_path / "w.sock", stderr=subprocess.PIPE, text=True)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 0 and not os.path.exists(sock)
+    assert "warm process not started" in err and "0755" in err, err
+
+
+def test_a_connection_from_another_user_runs_nothing(tmp_path):
+    """The peer's credentials decide: a server that belongs to another uid closes our connection unread,
+    and the job runs in its own process."""
+    tmp_path.chmod(0o700)
+    sock, proc = _start_server(tmp_path / "w.sock", owner_uid=os.getuid() + 4242)
+    try:
+        assert wait_ready(sock, 60)
+        res = _run(_job(tmp_path, BODY), sock, tmp_path, FOO="x")
+        assert res.returncode == 3 and res.stdout.split()[:2] == ["child", "None"], res.stdout + res.stderr
+    finally:
+        proc.terminate()
+        proc.wait(timeout=10)
+
+
+@pytest.mark.skipif(os.geteuid() != 0, reason="dropping to another user needs root")
+def test_another_user_cannot_reach_the_socket(server):
+    """A process of another user (nobody) cannot even connect: the directory and the socket are closed to it."""
+    code = textwrap.dedent("""
+        import os, socket, sys
+        os.setgid(65534)
+        os.setuid(65534)
+        try:
+            socket.socket(socket.AF_UNIX).connect(sys.argv[1])
+        except PermissionError:
+            sys.exit(7)
+    """)
+    res = subprocess.run([sys.executable, "-c", code, server], capture_output=True, text=True, timeout=60)
+    assert res.returncode == 7, res.stdout + res.stderr
+
+
+def test_the_workflow_hook_puts_the_socket_in_a_private_directory(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setenv("PYTHONPATH", os.pathsep.join([str(ROOT / "src"), os.environ.get("PYTHONPATH", "")]))
+    monkeypatch.delenv(SOCKET_ENV, raising=False)
+    workflow = types.SimpleNamespace(local_exec=True, remote_exec=False)
+    warm_process.start(workflow, ".snakemake/vleo-warm.sock")
+    try:
+        sock = os.environ[SOCKET_ENV]
+        assert wait_ready(sock, 60)
+        directory = os.path.dirname(sock)
+        assert warm_process.private_dir_problem(directory) is None
+        assert stat.S_IMODE(os.stat(directory).st_mode) == 0o700
+    finally:
+        warm_process.stop()
+    assert not os.path.exists(directory)  # socket and directory go with the run

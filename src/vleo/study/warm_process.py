@@ -19,6 +19,10 @@ How:
 - No server, a refused connection, a server that went away: `delegate` returns and the job runs in its own
   process as before. The server leaves when Snakemake does (onsuccess / onerror, or when its parent is gone)
   and when the job's process dies (the child notices the closed connection and exits).
+- Only its owner can use it: the socket (mode 0600) lives in a directory of its own (mode 0700, owned by the
+  user; the server refuses to listen anywhere else), and each connection's peer credentials (SO_PEERCRED) must
+  name the server's own user, else it is closed before a byte is read. Anyone who could connect could otherwise
+  run any script as the workflow's user.
 - The numbers are the same either way (same code, same inputs, explicit seeds): tests/test_warm_process.py.
   Snakemake's benchmark files then measure the job's waiting client, not the forked child: their wall time
   `s` is right, their CPU time and memory are not (docs/speed.md).
@@ -34,6 +38,7 @@ import signal
 import socket
 import struct
 import sys
+import tempfile
 import time
 
 SOCKET_ENV = "VLEO_WARM_SOCKET"
@@ -198,9 +203,42 @@ def _preload(modules) -> list[str]:
     return loaded
 
 
-def serve(path: str, parent: int | None = None, modules=PRELOAD, idle_s: float = 0.5) -> None:
+def private_dir_problem(directory: str) -> str | None:
+    """Why `directory` cannot hold the socket (None: it can): it must be owned by this user and closed to
+    everyone else (no group or other permission bits), so that nobody else can reach the socket."""
+    try:
+        st = os.stat(directory)
+    except OSError as exc:
+        return f"{directory}: {exc.strerror}"
+    if st.st_uid != os.getuid():
+        return f"{directory} is owned by uid {st.st_uid}, not by this user (uid {os.getuid()})"
+    if st.st_mode & 0o077:
+        return f"{directory} has mode {st.st_mode & 0o777:04o}: other users could reach the socket (0700 needed)"
+    return None
+
+
+def _peer_uid(conn: socket.socket) -> int | None:
+    """The user id of the process at the other end of a Unix socket (Linux SO_PEERCRED), None where unknown."""
+    try:
+        creds = conn.getsockopt(socket.SOL_SOCKET, socket.SO_PEERCRED, struct.calcsize("3i"))
+    except (AttributeError, OSError):
+        return None
+    return struct.unpack("3i", creds)[1]
+
+
+def serve(path: str, parent: int | None = None, modules=PRELOAD, idle_s: float = 0.5,
+          owner_uid: int | None = None) -> None:
     """Listen on the Unix socket `path` and fork a child per job until told to stop (SIGTERM), or until the
-    process `parent` is gone."""
+    process `parent` is gone. Only connections whose peer runs as `owner_uid` (default: this process's user)
+    are served; the socket's directory must be private (`private_dir_problem`), or the server does not start
+    (the jobs then run in their own processes)."""
+    owner_uid = os.getuid() if owner_uid is None else owner_uid
+    problem = private_dir_problem(os.path.dirname(os.path.abspath(path)))
+    if problem is None and not hasattr(socket, "SO_PEERCRED"):
+        problem = "this system cannot tell who connects to a Unix socket (no SO_PEERCRED)"
+    if problem is not None:
+        print(f"vleo: warm process not started: {problem}", file=sys.stderr)
+        return
     stop = []
     signal.signal(signal.SIGTERM, lambda *_: stop.append(True))
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C goes to Snakemake, which stops us in its hooks
@@ -211,7 +249,12 @@ def serve(path: str, parent: int | None = None, modules=PRELOAD, idle_s: float =
     _preload(modules)
     tmp = f"{path}.{os.getpid()}.tmp"
     server = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
-    server.bind(tmp)
+    umask = os.umask(0o177)  # the socket is created 0600, whatever the user's umask
+    try:
+        server.bind(tmp)
+    finally:
+        os.umask(umask)
+    os.chmod(tmp, 0o600)
     server.listen(64)
     os.replace(tmp, path)  # the socket appears only once the modules are loaded
     inode = os.stat(path).st_ino  # at exit, remove the socket only if it is still ours (a new run may own it)
@@ -227,6 +270,9 @@ def serve(path: str, parent: int | None = None, modules=PRELOAD, idle_s: float =
             if server not in ready:
                 continue
             conn, _ = server.accept()
+            if _peer_uid(conn) != owner_uid:  # another user: nothing is read, nothing runs
+                conn.close()
+                continue
             fds: list = []
             try:
                 request = _recv_msg(conn, fds)
@@ -296,11 +342,15 @@ def start(workflow, socket_path: str) -> None:
 
     if os.environ.get(SWITCH_ENV, "1") == "0" or not workflow.local_exec or workflow.remote_exec:
         return
-    if len(os.path.abspath(socket_path)) > 100:  # AF_UNIX paths are limited to 108 bytes
-        socket_path = os.path.join("/tmp", f"vleo-warm-{os.getpid()}.sock")
-    socket_path = os.path.abspath(socket_path)
-    if os.path.exists(socket_path):
-        os.unlink(socket_path)
+    # the socket goes into a fresh directory of its own, mode 0700 (mkdtemp), beside `socket_path`, or in the
+    # system's temporary directory where that path would pass AF_UNIX's limit of 108 bytes
+    base, name = os.path.split(os.path.abspath(socket_path))
+    if len(os.path.join(base, "vleo-warm-xxxxxxxx", name)) > 100:
+        base = None
+    else:
+        os.makedirs(base, exist_ok=True)
+    private = tempfile.mkdtemp(prefix="vleo-warm-", dir=base)
+    socket_path = os.path.join(private, name)
     proc = subprocess.Popen([sys.executable, "-m", "vleo.study.warm_process", socket_path, str(os.getpid())],
                             stdin=subprocess.DEVNULL, start_new_session=True)
     os.environ[SOCKET_ENV] = socket_path
@@ -317,9 +367,9 @@ def stop() -> None:
             proc.wait(timeout=10)
         except Exception:  # noqa: BLE001
             proc.kill()
-        if os.path.exists(path):
+        for remove, target in ((os.unlink, path), (os.rmdir, os.path.dirname(path))):
             try:
-                os.unlink(path)
+                remove(target)
             except OSError:
                 pass
 
