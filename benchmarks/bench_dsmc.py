@@ -1,6 +1,6 @@
 """DSMC benchmark (not a test): `python benchmarks/bench_dsmc.py [--particles N] [--threads T]`.
 
-Same as `vleo bench`; prints a markdown table for docs/dsmc.md."""
+Same as `vleo bench`; prints a markdown table (figures in docs/benchmarks.md)."""
 
 import sys
 

@@ -18,7 +18,7 @@ import os
 import time
 
 # before numpy loads: OpenBLAS's spinning workers would be counted in the CPU seconds timed here, Embree's too
-# (docs/speed.md, seventh round)
+# (docs/speed.md, *Threads*)
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 

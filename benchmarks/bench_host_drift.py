@@ -1,4 +1,4 @@
-"""How much the host's own speed drifts while a benchmark runs (docs/speed.md, fifteenth round): in one process,
+"""How much the host's own speed drifts while a benchmark runs (docs/benchmarks.md, *How to measure*): in one process,
 on one thread, round after round, a fixed serial floating-point loop (1e8 dependent multiply-adds: the core's
 clock), the reference body's DSMC run (1e6 particles, alpha_T = g = 0.95, seed 0: the same work every time) and
 Embree casting as many rays as that run needs (the same rays every round).

@@ -1,4 +1,4 @@
-"""What inlining the traversal and the wall buys (docs/speed.md, fourteenth round): in one process, the package's
+"""What inlining the traversal and the wall buys (docs/speed.md, *The DSMC kernels*): in one process, the package's
 kernels (`closest_hit`, `wall.reflect` inlined) against clones of the same kernels that call them, on one thread.
 
     python benchmarks/bench_inline.py [--repeats 7] [--particles 1000000] [--meshes reference ring2 ico6]

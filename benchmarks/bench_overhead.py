@@ -10,7 +10,7 @@
    The mesh (the reference body's STL, written beforehand by this process) is read as the DSMC adapters
    read it (`read_dsmc_mesh`, no trimesh) and, for comparison, with trimesh (`load_mesh`).
 Figures are the minimum over --repeat runs of the child's own getrusage CPU time. Written to
-docs/speed.md by hand, with date, machine and load; never asserted in tests."""
+docs/benchmarks.md by hand, with date, machine and load; never asserted in tests."""
 
 from __future__ import annotations
 

@@ -5,7 +5,7 @@
 RESULTS_DIR: a finished study's results/ (config/config.yaml: meshes/opt-{a,b,c}-t25-s0.80.stl, ring2.stl,
 profiles/a-t25-s0.80.csv, atmosphere.json). One warm-up call per figure (kept in --out to look at), then
 --repeat timed calls; min and median of time.process_time. Compare two versions by pointing PYTHONPATH at each,
-alternating runs. Written to docs/speed.md by hand with date, machine and load; never asserted in tests."""
+alternating runs. Written to docs/benchmarks.md by hand with date, machine and load; never asserted in tests."""
 
 from __future__ import annotations
 

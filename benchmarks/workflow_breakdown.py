@@ -7,7 +7,7 @@ The benchmark's `s` is the script process from start to exit (interpreter start,
 imports and the work); `cpu_time` is its CPU time, the figure that stays honest on a shared machine.
 "log s" minus "job s" is what Snakemake itself spends per job around the process (writing the script,
 checking outputs, metadata), plus waiting for a free core is NOT in it: a job's log start is when it
-was started. Speed is measured here, never asserted in tests (docs/speed.md holds the figures)."""
+was started. Speed is measured here, never asserted in tests (docs/benchmarks.md holds the figures)."""
 
 from __future__ import annotations
 

@@ -1,5 +1,5 @@
 """run_dsmc keeps BLAS on one thread for the run (threadpoolctl) and gives the caller's setting back: OpenBLAS's
-spinning workers would otherwise take a core from the kernel's threads (docs/speed.md, seventh round)."""
+spinning workers would otherwise take a core from the kernel's threads (docs/speed.md, *Threads*)."""
 
 import pytest
 import trimesh

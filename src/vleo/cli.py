@@ -12,7 +12,7 @@ import sys
 
 # before numpy loads (nothing above imports it): the commands parallelise with numba threads (--threads), and
 # OpenBLAS's own workers, left spinning after each large numpy product, would only take cores from them
-# (docs/speed.md, seventh round); a user's own setting wins
+# (docs/speed.md, *Threads*); a user's own setting wins
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 from vleo import __version__, commands  # noqa: E402

@@ -470,7 +470,7 @@ def blas_on_one_thread(run):
     vertices and normals against the flow direction); OpenBLAS then keeps its worker threads spinning for
     ~0.1 s, and on a two-core machine they took a core from the numba kernel's two threads: on the 82k-triangle
     sphere (1e6 particles) the first two kernel calls ran at one-thread speed and the trace took 0.49-0.53 s
-    instead of 0.43-0.45 s (docs/speed.md, seventh round). One BLAS thread also makes those products' sums
+    instead of 0.43-0.45 s (docs/speed.md, *Threads*). One BLAS thread also makes those products' sums
     independent of the machine's core count."""
 
     @functools.wraps(run)

@@ -112,7 +112,7 @@ def embree_caster(mesh, o, d):
 
 # BLAS on one thread throughout, not only inside run_dsmc: OpenBLAS's workers spin for ~0.1 s after each large
 # numpy product (the ray setup, trimesh's ray queries), and that spinning is counted in the process CPU of
-# whatever is timed next, the DSMC or Embree (docs/speed.md, seventh round)
+# whatever is timed next, the DSMC or Embree (docs/speed.md, *Threads*)
 @blas_on_one_thread
 def bench_mesh(name, mesh, n_particles: int, threads: int, surface: Surface, repeats: int = 5,
                convex_shortcut: bool = True) -> dict:
@@ -150,8 +150,8 @@ def bench_mesh(name, mesh, n_particles: int, threads: int, surface: Surface, rep
     caster = embree_caster(mesh, o, d)
     # The DSMC's runs and Embree's casts alternate, one of each per repeat: on a shared VM a core's speed moves by
     # tens of per cent for tens of seconds (benchmarks/bench_host_drift.py once caught the DSMC 40 % slower for
-    # twenty rounds while a fixed serial loop moved 5 %: docs/speed.md, fifteenth round), and a block of DSMC
-    # runs followed by a block of Embree casts, as before, timed the two in different phases of the host.
+    # twenty rounds while a fixed serial loop moved 5 %: docs/dsmc.md, *Benchmark*), and a block of DSMC runs
+    # followed by a block of Embree casts would time the two in different phases of the host.
     # `dsmc_over_embree_paired` is the median over the repeats of the ratio within each pair, the figure that
     # such drift disturbs least. Embree's casts are slower in a
     # pattern of their own: every third cast of 1.7e6 rays took 1.6-2.2x the others, because glibc had handed

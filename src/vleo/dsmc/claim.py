@@ -38,7 +38,7 @@ def claim_next(typingctx, counter):
 @njit(cache=True, inline="always")
 def new_counter():
     """A counter for `claim_next`, at item 0. np.empty and a store, not np.zeros: in a parallel function np.zeros
-    is a parallel loop of its own (docs/dsmc.md, *Thread scaling, fifth pass*)."""
+    is a parallel loop of its own (docs/speed.md, *Threads*)."""
     counter = np.empty(1, np.int64)
     counter[0] = 0
     return counter

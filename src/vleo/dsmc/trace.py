@@ -238,9 +238,9 @@ def first_flights(p0, p1, work, inj, gas, bvh):
     is cast, so every number is the one of casting in index order.
 
     Four kernels, called in turn: the same loops in one parallel function are no faster (icosphere 6, within the
-    host's noise; docs/dsmc.md, *Thread scaling, fifth pass*), nor is one parallel loop of items that each inject,
-    sort and cast a share of the particles (less reuse of the tree between neighbouring rays: 10-18 % slower on
-    one thread)."""
+    host's noise), nor is one parallel loop of items that each inject, sort and cast a share of the particles
+    (less reuse of the tree between neighbouring rays: 10-18 % slower on one thread; docs/speed.md, *Routes
+    measured and not taken*)."""
     parts = get_num_threads()
     pv, st, key, per_face = inject_first_flights(p0, p1, work, inj, gas, parts)
     perm, pos = entry_order(key, per_face, parts)
