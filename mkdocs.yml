@@ -68,4 +68,6 @@ nav:
       - aero.md
       - stability.md
       - orbit.md
-  - Speed: speed.md
+  - Speed:
+      - speed.md
+      - Benchmark scripts: benchmark_scripts.md

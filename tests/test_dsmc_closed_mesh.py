@@ -1,6 +1,6 @@
 """The DSMC's trimesh-free STL reader (vleo.dsmc.closed_mesh) gives bit for bit the mesh the trimesh route
 (vleo.dsmc.mesh.load_mesh) gives, on every kind of body of the study, so the DSMC's numbers cannot change;
-bad files fail as clearly as before. (benchmarks/mesh_equality.py runs the same comparison on every mesh
+bad files fail as clearly as before. (benchmarks/identity/mesh_equality.py runs the same comparison on every mesh
 of a study run.)"""
 
 import json

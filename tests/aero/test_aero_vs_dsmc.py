@@ -4,7 +4,7 @@ On a convex body no molecule hits twice and every panel sees the undisturbed fre
 integral is exact and the DSMC must agree within its Monte-Carlo error: every check is |DSMC - panel| <= 3
 standard errors (32 batches, 1e6 particles, fixed seeds). No mesh allowance is needed: both use the same
 triangles, and the panel tables are exact to ~1e-12. The 4e6-particle version is
-`python benchmarks/bench_aero.py --validate` (docs/aero.md)."""
+`python benchmarks/timing/bench_aero.py --validate` (docs/aero.md)."""
 
 import numpy as np
 import pytest

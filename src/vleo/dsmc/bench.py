@@ -149,7 +149,7 @@ def bench_mesh(name, mesh, n_particles: int, threads: int, surface: Surface, rep
         numba.set_num_threads(old)
     caster = embree_caster(mesh, o, d)
     # The DSMC's runs and Embree's casts alternate, one of each per repeat: on a shared VM a core's speed moves by
-    # tens of per cent for tens of seconds (benchmarks/bench_host_drift.py once caught the DSMC 40 % slower for
+    # tens of per cent for tens of seconds (benchmarks/timing/bench_host_drift.py once caught the DSMC 40 % slower for
     # twenty rounds while a fixed serial loop moved 5 %: docs/speed.md, fifteenth round), and a block of DSMC
     # runs followed by a block of Embree casts, as before, timed the two in different phases of the host.
     # `dsmc_over_embree_paired` is the median over the repeats of the ratio within each pair, the figure that

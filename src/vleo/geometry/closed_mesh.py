@@ -15,7 +15,7 @@ Bit-identity with the trimesh route (`vleo.dsmc.mesh.load_mesh`: `trimesh.load_m
   same order (the volume integrals are the divergence-theorem ones of D. Eberly, "Polyhedral mass
   properties", with the body first shifted to its sampled bounding-box centre);
 - closedness and winding: every edge shared by exactly two faces, in opposite directions.
-benchmarks/mesh_equality.py checks all of this against trimesh on every mesh of a study run;
+benchmarks/identity/mesh_equality.py checks all of this against trimesh on every mesh of a study run;
 tests/test_dsmc_closed_mesh.py on a set built in the test. Other formats (ASCII STL, OBJ, PLY, ...) keep
 the trimesh route (`vleo.dsmc.read_dsmc_mesh` falls back to it)."""
 

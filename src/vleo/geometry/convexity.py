@@ -92,7 +92,7 @@ def recorded_convexity(path, data: bytes) -> bool | None:
 def convex_hull_volume(mesh) -> float:
     """Volume of the mesh's convex hull: trimesh's for a Trimesh; for a ClosedMesh the same qhull call
     (scipy's ConvexHull with trimesh's options) and the hull's triangles coned to an interior point, in the
-    input's coordinates (qhull's own volume is of the QbB-scaled points). benchmarks/mesh_equality.py
+    input's coordinates (qhull's own volume is of the QbB-scaled points). benchmarks/identity/mesh_equality.py
     compares the two on every study mesh."""
     if hasattr(mesh, "convex_hull"):  # a trimesh.Trimesh (no vleo.dsmc import here: it would load numba)
         return float(mesh.convex_hull.volume)

@@ -1,7 +1,7 @@
 """Every mesh of a study run read both ways: the DSMC's trimesh-free reader (vleo.dsmc.closed_mesh) against
 trimesh's (vleo.dsmc.mesh.load_mesh). Exits 1 on the first array or fact that is not identical.
 
-    PYTHONPATH=src python benchmarks/mesh_equality.py [DIR or STL ...]   (default: results/meshes)
+    PYTHONPATH=src python benchmarks/identity/mesh_equality.py [DIR or STL ...]   (default: results/meshes)
 
 Compared bit for bit (np.array_equal, same dtype): vertices, faces, face normals, face areas, triangle
 centres, bounds, area centroid, volume, centre of mass, and the converted `to_trimesh()`'s vertices, faces

@@ -1,7 +1,7 @@
 """Where a workflow run's time goes, per rule: job count, the jobs' own time and CPU time (from their
 benchmark TSVs) and their wall time in the Snakemake log (job start to "Finished", 1 s resolution).
 
-    python benchmarks/workflow_breakdown.py .snakemake/log/<run>.snakemake.log [--root DIR] [--md]
+    python benchmarks/timing/workflow_breakdown.py .snakemake/log/<run>.snakemake.log [--root DIR] [--md]
 
 The benchmark's `s` is the script process from start to exit (interpreter start, Snakemake's preamble,
 imports and the work); `cpu_time` is its CPU time, the figure that stays honest on a shared machine.

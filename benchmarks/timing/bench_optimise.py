@@ -1,13 +1,13 @@
 """Benchmark of the profile optimiser: wall time per case on one core and sensitivity to n.
 
-    python benchmarks/bench_optimise.py [--n 40] [--repeats 3] [--out benchmarks/out]
+    python benchmarks/timing/bench_optimise.py [--n 40] [--repeats 3] [--out benchmarks/out]
 
 For every case of the grid (alpha_T = g in {0.95, 0.80, 0.65} x shapes a, b, c x tails 0..75 %) it records
 the median wall time of `repeats` runs at n, iterations, D, A_ref, and the same at 2n (sensitivity), plus
 D and A_ref with the single-gas model (M = 0.0174 kg/mol). Writes optimise_bench.csv / .md under --out,
 and an n sweep (10 .. 160) for the paper's headline cases as optimise_n_sweep.csv.
 
-    python benchmarks/bench_optimise.py --only-objective [--n 40]
+    python benchmarks/timing/bench_optimise.py --only-objective [--n 40]
 
 times one evaluation of each objective with its gradient (paper D, body and piclas drag of shapes a, b, c;
 the piclas wall table built beforehand, once per model) and prints a Markdown table (goal for piclas:

@@ -1,7 +1,7 @@
 """Bit-identity guard for DSMC refactors (not a test: ~1-3 min on 2 cores).
 
-    python benchmarks/dsmc_reference.py record /tmp/dsmc_ref.npz     # before a change
-    python benchmarks/dsmc_reference.py check  /tmp/dsmc_ref.npz     # after it: every value np.array_equal
+    python benchmarks/identity/dsmc_reference.py record /tmp/dsmc_ref.npz     # before a change
+    python benchmarks/identity/dsmc_reference.py check  /tmp/dsmc_ref.npz     # after it: every value np.array_equal
 
 Runs `run_dsmc` on a reference body, a ring and a sphere, with field tallies and profile bins, at
 aoa 0 and 4 deg, (alpha_T, g) = (0.95, 0.95), (0.2, 0.2), (0, 0), on 1 and 2 threads, and stores every

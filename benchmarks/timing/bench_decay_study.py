@@ -1,6 +1,6 @@
 """CPU time of the full study's `decay_lifetimes` step, in process (issue 19; docs/speed.md).
 
-    PYTHONPATH=src python benchmarks/bench_decay_study.py --results /path/to/results [--profile] [--save out.csv]
+    PYTHONPATH=src python benchmarks/timing/bench_decay_study.py --results /path/to/results [--profile] [--save out.csv]
 
 Builds the rule's inputs as workflow/rules/decay.smk does (config/config.yaml with the schema's defaults,
 the aligned cases of the grid) from an existing results/ directory (its DSMC JSONs and meshes), runs
@@ -21,7 +21,7 @@ from vleo.physics.atmosphere import Atmosphere
 from vleo.study.decay import decay_cases, decay_study
 from vleo.study.grid import study_cases
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def rule_inputs(config_path, results):

@@ -1,6 +1,6 @@
 """Benchmark of the orbit decay (vleo.orbit): one decay 350 km -> 120 km, and a study-sized table.
 
-    python benchmarks/bench_orbit.py [--designs 45] [--out benchmarks/out]
+    python benchmarks/timing/bench_orbit.py [--designs 45] [--out benchmarks/out]
 
 1. One decay, moderate activity, from 2025-01-01: constant C_D A (beta = 133.7 kg/m^2) and the Sentman panel
    model on the reference cylinder, equatorial and 51.6 deg; cold (empty MSIS cache) and warm (cached tables,

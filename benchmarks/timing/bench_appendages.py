@@ -1,7 +1,7 @@
 """Appendage benchmark (not a test): two wings on the reference body, cant sweep 0..90 deg at
 alpha_T = g = 0.95 and 0.0, and the time to 0.15 % C_d error bar.
 
-    python benchmarks/bench_appendages.py [--particles N] [--seeds K] [--cants 0,15,...] [--out FILE.json]
+    python benchmarks/timing/bench_appendages.py [--particles N] [--seeds K] [--cants 0,15,...] [--out FILE.json]
 
 Per configuration: drag and C_d with error bars and per-part drag with error bars (K independent seeds,
 N particles in all, vleo.study.parts.part_breakdown), multiple-reflection fraction and the multiple-

@@ -1,10 +1,10 @@
 """Per-hit cost of the CLL wall kernel against PICLas' Maxwell wall (not a test).
 
-`python benchmarks/bench_cll.py [--hits 200000] [--repeats 80]`: both kernels in the same tight njit loop
+`python benchmarks/timing/bench_cll.py [--hits 200000] [--repeats 80]`: both kernels in the same tight njit loop
 over the same arriving velocities and wall normals (one particle stream per hit, as in the DSMC), after a
 warm-up; best of `repeats`. Prints a markdown table for docs/cll.md.
 
-`python benchmarks/bench_cll.py --dsmc [--particles 1000000] [--dsmc-repeats 5] [--threads 1]`: the full
+`python benchmarks/timing/bench_cll.py --dsmc [--particles 1000000] [--dsmc-repeats 5] [--threads 1]`: the full
 `run_dsmc` on the reference body (the study's reference cylinder) with the Maxwell wall and with CLL walls,
 runs alternating within each repeat, best trace time per wall hit (`trace_s / hits.total_hits`)."""
 

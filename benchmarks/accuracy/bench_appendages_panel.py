@@ -2,7 +2,7 @@
 shading) against the DSMC stopped after each molecule's first hit (the same no-re-hit quantity), on two
 face-on wings on the reference cylinder (48 facets around, alpha_T = g = 0.95, atomic oxygen alone).
 
-    PYTHONPATH=src python benchmarks/bench_appendages_panel.py [--particles 400000]
+    PYTHONPATH=src python benchmarks/accuracy/bench_appendages_panel.py [--particles 400000]
 
 (1) the error against the speed ratio (free-stream speed scaled by 1, 3, 10 at the same temperature);
 (2) where it sits: wing drag by distance from the axis, body drag by x (wings in-plane split to 2 cm)."""

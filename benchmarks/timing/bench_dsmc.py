@@ -1,4 +1,4 @@
-"""DSMC benchmark (not a test): `python benchmarks/bench_dsmc.py [--particles N] [--threads T]`.
+"""DSMC benchmark (not a test): `python benchmarks/timing/bench_dsmc.py [--particles N] [--threads T]`.
 
 Same as `vleo bench`; prints a markdown table for docs/dsmc.md."""
 

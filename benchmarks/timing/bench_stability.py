@@ -1,7 +1,7 @@
 """Time the study's stability table (panel model) for the full config's bodies and surfaces.
 
-    python benchmarks/bench_stability.py                 # synthetic stand-ins at the full mesh resolution
-    python benchmarks/bench_stability.py --results results   # the meshes of a finished study
+    python benchmarks/timing/bench_stability.py                 # synthetic stand-ins at the full mesh resolution
+    python benchmarks/timing/bench_stability.py --results results   # the meshes of a finished study
 
 Without --results every optimised body of config/config.yaml is a stand-in with the same mesh size
 (n_sections = 40 profile nodes, mesh n_around = 192, n_along = 2): a tapered nose and the tail flattened
@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def _standin_profile(tail_pct: int, surface: float, n: int = 41):

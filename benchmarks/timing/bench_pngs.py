@@ -1,6 +1,6 @@
 """CPU seconds per PNG of the mesh and profile figures (vleo.plots.bodies, vleo.plots.profile), in process.
 
-    PYTHONPATH=src python benchmarks/bench_pngs.py RESULTS_DIR [--repeat 10] [--out DIR]
+    PYTHONPATH=src python benchmarks/timing/bench_pngs.py RESULTS_DIR [--repeat 10] [--out DIR]
 
 RESULTS_DIR: a finished study's results/ (config/config.yaml: meshes/opt-{a,b,c}-t25-s0.80.stl, ring2.stl,
 profiles/a-t25-s0.80.csv, atmosphere.json). One warm-up call per figure (kept in --out to look at), then

@@ -1,8 +1,8 @@
 """Variance per particle and CPU time of the appendage cases with and without variance reduction (not a test).
 
-    NUMBA_NUM_THREADS=1 python benchmarks/app_variance.py [--particles 400000] [--seeds 8] [--out v.json]
+    NUMBA_NUM_THREADS=1 python benchmarks/variance/app_variance.py [--particles 400000] [--seeds 8] [--out v.json]
     # CPU per case, the study before / after (plain appendage runs, the base body variance-reduced at half N):
-    NUMBA_NUM_THREADS=1 python benchmarks/app_variance.py --particles 1000000 --seeds 4 --cases two-wing:30 \
+    NUMBA_NUM_THREADS=1 python benchmarks/variance/app_variance.py --particles 1000000 --seeds 4 --cases two-wing:30 \
         --surfaces 0.65 --settings none,base --base-vr wall+strata --base-share 0.5
 
 For each appendage case type of the full study (config/config.yaml `appendages.configs`: `two-wing`, the

@@ -1,7 +1,7 @@
 """Thread scaling of the DSMC (issue 19 goal 5): the same run on 1 and on 2 threads, alternating repeat by repeat
 in one process (the host's speed drifts by tens of per cent within minutes), same seeds, same numbers required.
 
-    python benchmarks/bench_scaling.py [--repeats 7] [--particles 1000000] [--mesh results/meshes/ring1.stl ...]
+    python benchmarks/timing/bench_scaling.py [--repeats 7] [--particles 1000000] [--mesh results/meshes/ring1.stl ...]
         [--pairs] [--phases]
 
 Per mesh: tracing wall time (`DsmcResult.trace_s`), minimum over the repeats, on 1 and 2 threads, their ratio (the

@@ -1,8 +1,8 @@
 """CPU time of one full-study free-form optimisation, in process, and its optimum to compare versions bit for
 bit (issue 19; docs/freeform.md "Speed").
 
-    PYTHONPATH=src python benchmarks/bench_freeform_study.py OUT.npz SURFACE [NPxNA SYMMETRY] [--atmosphere JSON]
-    python benchmarks/bench_freeform_study.py --compare OLD.npz NEW.npz
+    PYTHONPATH=src python benchmarks/timing/bench_freeform_study.py OUT.npz SURFACE [NPxNA SYMMETRY] [--atmosphere JSON]
+    python benchmarks/timing/bench_freeform_study.py --compare OLD.npz NEW.npz
 
 The spec is the workflow's (`spec_config` of config/config.yaml's freeform and body blocks, tail 0), optionally
 at another resolution level; the free stream the study's results/atmosphere.json."""
@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def run(a):

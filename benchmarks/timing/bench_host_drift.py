@@ -3,7 +3,7 @@ on one thread, round after round, a fixed serial floating-point loop (1e8 depend
 clock), the reference body's DSMC run (1e6 particles, alpha_T = g = 0.95, seed 0: the same work every time) and
 Embree casting as many rays as that run needs (the same rays every round).
 
-    python benchmarks/bench_host_drift.py [--rounds 20] [--particles 1000000] [--json out.json]
+    python benchmarks/timing/bench_host_drift.py [--rounds 20] [--particles 1000000] [--json out.json]
 
 Where the DSMC's time jumps and Embree's jumps with it, the DSMC/Embree ratio stays put: the spread is the host's,
 not the code's. That is why `vleo bench` alternates its DSMC runs with Embree's casts and reports the paired

@@ -1,4 +1,4 @@
-"""Panel-model benchmark and validation (not a test): `python benchmarks/bench_aero.py [--validate]`.
+"""Panel-model benchmark and validation (not a test): `python benchmarks/timing/bench_aero.py [--validate]`.
 
 Speed: one attitude of an 81 920-panel icosphere; a 21 x 21 attitude database of a ~10 000-panel concave
 ring(2) with shading; the whole `vleo aero` CLI process on that mesh. --validate: panel model vs DSMC
@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tests" / "aero"))  # the test bodies (cone, box, cup)
 
 from vleo.aero import AeroMesh, database, panel_loads, wall_table  # noqa: E402

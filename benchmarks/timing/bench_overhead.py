@@ -1,6 +1,6 @@
 """Per-job start-up cost of the workflow's steps, in CPU seconds of a fresh process (honest under load).
 
-    PYTHONPATH=src python benchmarks/bench_overhead.py [--repeat 3] [--no-dsmc]
+    PYTHONPATH=src python benchmarks/timing/bench_overhead.py [--repeat 3] [--no-dsmc]
 
 1. A bare interpreter, and Snakemake's script preamble (what every `script:` job imports before our code).
 2. Each adapter of workflow/scripts: its top-level imports alone, and which heavy packages they load.
@@ -22,7 +22,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 HEAVY = ("numpy", "scipy", "scipy.special", "scipy.spatial", "pandas", "numba", "trimesh", "matplotlib", "snakemake")
 
 _CPU = "import resource as _r\ndef _cpu():\n    u = _r.getrusage(_r.RUSAGE_SELF)\n    return u.ru_utime + u.ru_stime\n"

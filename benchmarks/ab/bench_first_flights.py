@@ -6,7 +6,7 @@ by tens of per cent within minutes, so separate processes minutes apart compare 
 CPU seconds of the whole `run_dsmc` and its tracing wall time, minimum over the repeats, and whether both roads
 gave the same drag in every bit.
 
-    python benchmarks/bench_first_flights.py [--threads 1] [--repeats 5] [--particles 1000000] [--subdivisions 5 6 7]
+    python benchmarks/ab/bench_first_flights.py [--threads 1] [--repeats 5] [--particles 1000000] [--subdivisions 5 6 7]
         [--mesh results/meshes/opt-a-t0-s0.95.stl ...]
 """
 

@@ -1,4 +1,4 @@
-"""Free-form optimisation benchmark and study (not a test): `python benchmarks/bench_freeform.py`.
+"""Free-form optimisation benchmark and study (not a test): `python benchmarks/timing/bench_freeform.py`.
 
 Default: one optimisation at the default resolution (FreeformSpec()) per listed surface, CPU and wall time
 with the load average. --study OUT_STEM: the resolution / multi-start study of vleo.design.freeform_study

@@ -1,6 +1,6 @@
 """Variance per particle of the DSMC C_d with and without variance reduction (not a test).
 
-    NUMBA_NUM_THREADS=1 python benchmarks/dsmc_variance.py [--particles 1000000] [--batches 64] [--out v.json]
+    NUMBA_NUM_THREADS=1 python benchmarks/variance/dsmc_variance.py [--particles 1000000] [--batches 64] [--out v.json]
 
 For each case type of the study (reference cylinder, an optimised convex body, a sphere, rings 1/2/3 at
 alpha_T = g = 0.95, 0.20, 0.00) and each setting of `variance_reduction` it runs `run_dsmc` once on one
