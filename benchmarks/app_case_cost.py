@@ -36,8 +36,8 @@ def main(argv=None):
     from vleo.dsmc.precision import run_dsmc_to_precision
     from vleo.geometry.build import reference_body
     from vleo.physics.atmosphere import Atmosphere
-    from vleo.physics.surface import Surface
     from vleo.study.appendage_study import KINDS, build_mesh, run_case
+    from vleo.walls import Surface
 
     d = CONFIG["dsmc"]
     atm = Atmosphere.paper_350km()

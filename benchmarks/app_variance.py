@@ -78,8 +78,8 @@ def main(argv=None):
 
     from vleo.geometry.build import reference_body
     from vleo.physics.atmosphere import Atmosphere
-    from vleo.physics.surface import Surface
     from vleo.study.appendage_study import KINDS, build_mesh, run_case
+    from vleo.walls import Surface
 
     atm = Atmosphere.paper_350km()
     base, base_info = reference_body()

@@ -24,7 +24,7 @@ sys.path.insert(0, str(ROOT / "tests" / "aero"))  # the test bodies (cone, box, 
 
 from vleo.aero import AeroMesh, database, panel_loads, wall_table  # noqa: E402
 from vleo.physics.atmosphere import Atmosphere  # noqa: E402
-from vleo.physics.surface import Surface  # noqa: E402
+from vleo.walls import Surface  # noqa: E402
 
 ATM = Atmosphere.paper_350km()
 SURFACES = [(0.95, 0.95), (0.8, 0.8), (0.65, 0.65), (0.5, 1.0), (1.0, 0.3)]

@@ -23,8 +23,8 @@ from vleo.dsmc.precision import run_dsmc_to_precision
 from vleo.geometry.appendages import two_wing_reference
 from vleo.io import write_json
 from vleo.physics.atmosphere import Atmosphere
-from vleo.physics.surface import Surface
 from vleo.study.parts import multiple_reflection_share, part_breakdown
+from vleo.walls import Surface
 
 
 def sweep(cants, gs, n_particles, n_seeds, seed=11):

@@ -14,9 +14,9 @@ from vleo.dsmc.api import run_dsmc
 from vleo.geometry.bodies import MeshResolution
 from vleo.geometry.build import reference_body
 from vleo.physics.atmosphere import Atmosphere
-from vleo.physics.surface import Surface
 from vleo.study.appendage_study import build_mesh, panel, speed_ratio
 from vleo.study.parts import part_forces
+from vleo.walls import Surface
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--particles", type=int, default=400_000)

@@ -15,9 +15,9 @@ import time
 import numpy as np
 from numba import njit
 
-from vleo.dsmc.cll import reflect_cll
-from vleo.dsmc.rng import stream_key
-from vleo.dsmc.wall import reflect
+from vleo.rng import stream_key
+from vleo.walls.cll_kernel import reflect_cll
+from vleo.walls.maxwell_kernel import reflect
 
 
 @njit(cache=False)  # compiled fresh: a cached loop would not see edits of the kernels it inlines
@@ -80,7 +80,7 @@ def dsmc_benchmark(particles: int, repeats: int, threads: int) -> None:
     from vleo.dsmc import run_dsmc
     from vleo.geometry.build import reference_body
     from vleo.physics.atmosphere import Atmosphere
-    from vleo.physics.surface import CllSurface, Surface
+    from vleo.walls import CllSurface, Surface
 
     mesh = reference_body()[0]
     atm = Atmosphere.paper_350km()

@@ -37,7 +37,7 @@ def main(argv=None):
     from vleo.dsmc.bvh import build_bvh
     from vleo.geometry.build import reference_body
     from vleo.physics.atmosphere import Atmosphere
-    from vleo.physics.surface import Surface
+    from vleo.walls import Surface
 
     atm, surf, n, th = Atmosphere.paper_350km(), Surface(0.95, 0.95), a.particles, a.threads
     meshes = [("reference body", reference_body()[0]),

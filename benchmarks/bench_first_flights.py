@@ -22,7 +22,7 @@ import trimesh
 import vleo.dsmc.api as api
 from vleo.dsmc.bvh import build_bvh
 from vleo.physics.atmosphere import Atmosphere
-from vleo.physics.surface import Surface
+from vleo.walls import Surface
 
 IN_LOOP, SORTED = 10**12, 0  # api.SORTED_FIRST_MIN_TRIANGLES forcing either road
 

@@ -17,7 +17,7 @@ import pandas as pd
 
 from vleo.design.freeform import FreeformSpec, optimise_freeform
 from vleo.design.freeform_study import resolution_study, revolved_verdict
-from vleo.physics.surface import Surface
+from vleo.walls import Surface
 
 
 def load() -> str:

@@ -21,8 +21,8 @@ def run(a):
     from vleo.design.freeform import FreeformSpec, optimise_freeform
     from vleo.io import read_json
     from vleo.physics.atmosphere import Atmosphere
-    from vleo.physics.surface import Surface
     from vleo.study.freeform_study import spec_config
+    from vleo.walls import Surface
 
     cfg = yaml.safe_load((ROOT / "config/config.yaml").read_text())
     level = tuple(map(int, a.level.split("x"))) if a.level else None

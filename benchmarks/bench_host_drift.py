@@ -28,7 +28,7 @@ from vleo.dsmc.bvh import build_bvh
 from vleo.geometry.build import reference_body
 from vleo.io import write_json
 from vleo.physics.atmosphere import Atmosphere
-from vleo.physics.surface import Surface
+from vleo.walls import Surface
 
 
 @njit(cache=True)

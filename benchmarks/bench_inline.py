@@ -25,10 +25,10 @@ from numba import njit
 import vleo.dsmc.api as api
 import vleo.dsmc.bvh as bvh_mod
 import vleo.dsmc.trace as trace_mod
-import vleo.dsmc.wall as wall_mod
+import vleo.walls.maxwell_kernel as wall_mod
 from vleo.dsmc.bvh import build_bvh
 from vleo.physics.atmosphere import Atmosphere
-from vleo.physics.surface import Surface
+from vleo.walls import Surface
 
 TIMING_KEYS = ("wall_s", "trace_s", "threads")
 

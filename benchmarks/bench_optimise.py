@@ -53,7 +53,7 @@ def objective_timing(n: int, atm, surface=0.95, tail=25.0, repeats=2000):
     from vleo.design.layout import ProfileLayout
     from vleo.design.optimise import body_drag_function
     from vleo.design.profile_drag import DragModel, GasFlow
-    from vleo.physics.surface import Surface
+    from vleo.walls import Surface
 
     surf = Surface(surface, surface)
     lay = ProfileLayout(n, 0.5, tail)

@@ -25,7 +25,7 @@ import numpy as np
 
 from vleo.geometry.build import reference_body
 from vleo.orbit import ConstantCdA, SentmanMesh, clear_cache, decay, decay_table, msis
-from vleo.physics.surface import Surface
+from vleo.walls import Surface
 
 
 def timed(fn):

@@ -58,7 +58,7 @@ t0 = _cpu()
 import numpy as np
 from vleo.dsmc import {loader}, run_dsmc
 from vleo.physics.atmosphere import Atmosphere
-from vleo.physics.surface import Surface
+from vleo.walls import Surface
 t1 = _cpu()
 t2 = _cpu()
 mesh = {loader}({stl!r})

@@ -34,7 +34,7 @@ from vleo.dsmc.api import run_dsmc
 from vleo.dsmc.bvh import build_bvh
 from vleo.geometry.build import reference_body
 from vleo.physics.atmosphere import Atmosphere
-from vleo.physics.surface import Surface
+from vleo.walls import Surface
 
 # the kernels of a run, timed one by one with --phases (first_flights' four only on the sorted road)
 PHASES = ((trace, "inject_first_flights"), (trace, "entry_order"), (trace, "cast_in_order"),

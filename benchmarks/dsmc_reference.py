@@ -55,7 +55,7 @@ def result_arrays(res) -> dict[str, np.ndarray]:
 def run_cases(threads_list=THREADS) -> dict[str, np.ndarray]:
     from vleo.dsmc import FieldSpec, run_dsmc
     from vleo.physics.atmosphere import Atmosphere
-    from vleo.physics.surface import Surface
+    from vleo.walls import Surface
 
     atm = Atmosphere.paper_350km()
     field = FieldSpec(nx=40, ny=20, margin_m=0.05)

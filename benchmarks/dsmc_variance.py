@@ -27,7 +27,7 @@ def cases():
 
     from vleo.design.optimise import optimise_profile
     from vleo.geometry.build import profile_body, reference_body, ring_body
-    from vleo.physics.surface import Surface
+    from vleo.walls import Surface
 
     opt = optimise_profile("a", 0.0, Surface(0.95, 0.95))
     out = [("reference", reference_body()[0], 0.95), ("opt-a-t0", profile_body(opt.x, opt.f, "a")[0], 0.95),
@@ -50,7 +50,7 @@ def main(argv=None):
 
     from vleo.dsmc import run_dsmc
     from vleo.physics.atmosphere import Atmosphere
-    from vleo.physics.surface import Surface
+    from vleo.walls import Surface
 
     atm = Atmosphere.paper_350km()
     rows = []

@@ -7,8 +7,8 @@ from vleo.errors import VleoInputError
 from vleo.geometry.bodies import MeshResolution
 from vleo.geometry.build import reference_body
 from vleo.physics.atmosphere import Atmosphere
-from vleo.physics.surface import Surface
 from vleo.study import appendage_study as app
+from vleo.walls import Surface
 
 WINGS = {"wings": {"span_m": 0.2, "chord_m": 0.1, "thickness_m": 0.002, "count": 2, "hinge_x_m": 0.4}}
 

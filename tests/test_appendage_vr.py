@@ -11,9 +11,9 @@ from vleo.geometry.bodies import MeshResolution
 from vleo.geometry.build import reference_body
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.frames import flow_direction
-from vleo.physics.surface import Surface
 from vleo.study import appendage_study as app
 from vleo.study.parts import batch_part_drag, mean_stderr, multiple_reflection_share, part_forces
+from vleo.walls import Surface
 
 VR = ("wall", "strata")
 K = 4.0  # batch error bars (16 batches): a 4-sigma miss of a correct estimator has odds ~1e-3

@@ -1,14 +1,14 @@
-"""CLL wall kernel (vleo.dsmc.cll.reflect_cll), hit by hit: each test is a physical fact of the kernel,
+"""CLL wall kernel (vleo.walls.cll_kernel.reflect_cll), hit by hit: each test is a physical fact of the kernel,
 with a tolerance from its Monte-Carlo error (4 standard errors, or a KS p-value above 1e-3; fixed seeds)."""
 import numpy as np
 import pytest
 from numba import njit
 from scipy import stats
 
-from vleo.dsmc.cll import reflect_cll
-from vleo.dsmc.rng import stream_key
-from vleo.dsmc.wall import reflect, tangent_basis
 from vleo.physics.cll import cll_mean_normal_speed, cll_mean_tangential_velocity, tangential_energy_accommodation
+from vleo.rng import stream_key
+from vleo.walls.cll_kernel import reflect_cll
+from vleo.walls.maxwell_kernel import reflect, tangent_basis
 
 C_W = 560.0  # m/s: sqrt(2 k 300 K / m_O)
 N = 200_000

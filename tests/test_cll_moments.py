@@ -8,13 +8,13 @@ from numba import njit
 from scipy import integrate
 from scipy.special import i0e
 
-from vleo.dsmc.cll import reflect_cll
 from vleo.dsmc.injection import _normal, sample_flux_normal
-from vleo.dsmc.rng import stream_key
 from vleo.errors import VleoInputError
 from vleo.physics import cll
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.sentman import sentman_coefficient_vector
+from vleo.rng import stream_key
+from vleo.walls.cll_kernel import reflect_cll
 
 
 def _kernel_pdf(v, w, a, c_w):

@@ -19,7 +19,7 @@ from vleo.design.freeform_geometry import normal_set, polytope, polytope_mesh, s
 from vleo.dsmc.mesh import check_closed, is_convex
 from vleo.errors import VleoInputError
 from vleo.physics.atmosphere import Atmosphere
-from vleo.physics.surface import Surface
+from vleo.walls import Surface
 
 ATM = Atmosphere.paper_350km()
 WALL = Surface(0.95, 0.95)
@@ -292,7 +292,7 @@ def test_same_optimum_whatever_the_blas_thread_count():
     import sys
 
     code = ("import numpy as np; from vleo.design.freeform import FreeformSpec, optimise_freeform; "
-            "from vleo.physics.atmosphere import Atmosphere; from vleo.physics.surface import Surface; "
+            "from vleo.physics.atmosphere import Atmosphere; from vleo.walls import Surface; "
             "r = optimise_freeform(FreeformSpec(symmetry='none', n_polar=3, n_azimuth=8, starts=1), "
             "Atmosphere.paper_350km(), Surface(0.95, 0.95), revolved_start=False); print(r.h.tobytes().hex())")
     outs = []

@@ -5,7 +5,7 @@ import pytest
 import trimesh
 
 from vleo.dsmc.bench import bench_mesh, markdown
-from vleo.physics.surface import Surface
+from vleo.walls import Surface
 
 
 @pytest.fixture(scope="module")

@@ -7,7 +7,7 @@ from threadpoolctl import threadpool_info, threadpool_limits
 
 import vleo.dsmc.api as api
 from vleo.physics.atmosphere import Atmosphere
-from vleo.physics.surface import Surface
+from vleo.walls import Surface
 
 
 def _blas_threads():

@@ -21,8 +21,9 @@ def guard(tmp_path):
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     for k in mod._KERNELS:
+        (tmp_path / k).parent.mkdir(parents=True, exist_ok=True)
         (tmp_path / k).write_text(f"# {k}\n")
-    mod._HERE, mod._CACHE = tmp_path, tmp_path / "__pycache__"
+    mod._ROOT, mod._HERE, mod._CACHE = tmp_path, tmp_path / "dsmc", tmp_path / "dsmc" / "__pycache__"
     mod._STAMP = mod._CACHE / "kernels.sha256"
     mod._CACHE.mkdir()
     (mod._CACHE / "trace.trace_chunk-1.py311.nbi").write_text("index")
@@ -70,7 +71,7 @@ def test_stale_cache_in_use_by_another_process_is_not_touched(tmp_path):
     # once the other process is gone, the next process drops the stale files
     mod2 = importlib.util.module_from_spec(importlib.util.spec_from_file_location("cache_2", real.__file__))
     mod2.__spec__.loader.exec_module(mod2)
-    mod2._HERE, mod2._CACHE, mod2._STAMP = mod._HERE, mod._CACHE, mod._STAMP
+    mod2._ROOT, mod2._HERE, mod2._CACHE, mod2._STAMP = mod._ROOT, mod._HERE, mod._CACHE, mod._STAMP
     mod._lock_file.close()  # the first instance stands for a process that has exited
     assert mod2.refresh_numba_cache() is True
     assert cached_files(mod2) == []
@@ -94,7 +95,11 @@ def test_policy_turns_the_disk_cache_off_only_when_told(tmp_path):
 def test_every_module_that_defines_kernels_is_in_the_hash():
     # a kernel inlines njit functions and intrinsics from other files, which numba's own cache check does not
     # see: a module left out of the hash keeps serving kernels compiled from its old code
-    here = Path(real.__file__).parent
-    defines = {p.name for p in here.glob("*.py") if re.search(r"^@(njit|intrinsic)\b", p.read_text(), re.M)}
-    assert "trace.py" in defines and "claim.py" in defines
+    root = Path(real.__file__).parent.parent
+    sources = [root / "rng.py", *(root / "dsmc").glob("*.py"), *(root / "walls").glob("*.py")]
+    defines = {p.relative_to(root).as_posix() for p in sources
+               if re.search(r"^@(njit|intrinsic)\b", p.read_text(), re.M)}
+    # the panel model's assembly is no DSMC kernel (nothing of the DSMC inlines it): numba's own check suffices
+    defines.discard("walls/maxwell_assemble.py")
+    assert {"dsmc/trace.py", "dsmc/claim.py", "walls/kernel.py", "rng.py"} <= defines
     assert defines <= set(real._KERNELS), sorted(defines - set(real._KERNELS))

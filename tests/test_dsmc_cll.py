@@ -14,7 +14,7 @@ from vleo.errors import VleoInputError
 from vleo.geometry.bodies import MeshResolution
 from vleo.geometry.build import reference_body, ring_body
 from vleo.physics.atmosphere import Atmosphere
-from vleo.physics.surface import CllSurface, Surface, make_surface
+from vleo.walls import CllSurface, Surface, make_surface
 
 N = 1_000_000
 
@@ -52,7 +52,7 @@ def test_cll_diffuse_limit_equals_maxwell_diffuse_dsmc(cylinder, atm):
 def test_cll_diffuse_limit_equals_piclas_panel(box, atm, aoa, beta):
     """Panel model: CLL (1, 1) vs the exact PICLas wall at g = alpha_T = 1, to 1e-9 of |F|."""
     a = panel_loads(box, atm, CllSurface(1.0, 1.0), aoa, beta, model="cll")
-    b = panel_loads(box, atm, Surface(1.0, 1.0), aoa, beta, model="piclas")
+    b = panel_loads(box, atm, Surface(1.0, 1.0), aoa, beta, model="maxwell")
     scale = np.linalg.norm(b.force_N)
     assert np.max(np.abs(a.force_N - b.force_N)) < 1e-9 * scale
     assert np.max(np.abs(a.moment_Nm - b.moment_Nm)) < 1e-9 * scale * 0.3

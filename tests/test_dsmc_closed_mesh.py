@@ -162,7 +162,7 @@ def test_dsmc_numbers_are_the_same_from_either_reader(stls, name, aoa, a_ref):
     gave the mesh; the reference area from the mesh where none is given (convex and not)."""
     from vleo.dsmc import run_dsmc
     from vleo.physics.atmosphere import Atmosphere
-    from vleo.physics.surface import Surface
+    from vleo.walls import Surface
 
     atm, surf = Atmosphere.paper_350km(), Surface(0.2, 0.2, 300.0)
     res = [run_dsmc(m, atm, surf, 20_000, seed=3, aoa_deg=aoa, a_ref_m2=a_ref, threads=1, batches=4)

@@ -9,7 +9,7 @@ import trimesh
 from vleo.dsmc import check_closed, run_dsmc
 from vleo.errors import VleoInputError
 from vleo.physics.atmosphere import Atmosphere
-from vleo.physics.surface import Surface
+from vleo.walls import Surface
 
 ATM = Atmosphere.paper_350km()
 

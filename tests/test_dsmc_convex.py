@@ -8,7 +8,7 @@ import trimesh
 from vleo.dsmc import run_dsmc
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.sentman import mesh_forces
-from vleo.physics.surface import Surface
+from vleo.walls import Surface
 
 
 def x_cylinder(r=0.05, length=0.5, sections=32):

@@ -6,7 +6,7 @@ from vleo.dsmc.mesh import is_convex
 from vleo.geometry.bodies import MeshResolution
 from vleo.geometry.build import reference_body, ring_body
 from vleo.physics.atmosphere import Atmosphere
-from vleo.physics.surface import Surface
+from vleo.walls import Surface
 
 
 def test_fine_ring_is_not_flown_as_convex():

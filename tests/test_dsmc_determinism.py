@@ -6,7 +6,7 @@ from dsmc_compare import assert_same_results  # tests/ is on sys.path (rootdir c
 
 from vleo.dsmc import FieldSpec, run_dsmc
 from vleo.physics.atmosphere import Atmosphere
-from vleo.physics.surface import Surface
+from vleo.walls import Surface
 
 
 def test_same_seed_same_numbers_for_one_and_two_threads():

@@ -7,7 +7,7 @@ import trimesh
 
 from vleo.dsmc import FieldSpec, run_dsmc, write_field_outputs
 from vleo.physics.atmosphere import Atmosphere
-from vleo.physics.surface import Surface
+from vleo.walls import Surface
 
 
 @pytest.fixture(scope="module")

@@ -21,7 +21,7 @@ from vleo.dsmc.trace import (
     trace_chunk,
 )
 from vleo.physics.atmosphere import Atmosphere
-from vleo.physics.surface import Surface
+from vleo.walls import Surface
 
 SORTED, IN_LOOP = 0, 10**9  # values of api.SORTED_FIRST_MIN_TRIANGLES that force either road
 

@@ -12,7 +12,7 @@ import vleo.dsmc.api as api
 from vleo.dsmc import FieldSpec, run_dsmc
 from vleo.errors import VleoInputError
 from vleo.physics.atmosphere import Atmosphere
-from vleo.physics.surface import CllSurface, Surface
+from vleo.walls import CllSurface, Surface
 
 ATM = Atmosphere.paper_350km()
 TIMINGS = ("wall_s", "trace_s")

@@ -10,10 +10,10 @@ from scipy.integrate import quad
 
 from vleo.dsmc import projected_area, run_dsmc
 from vleo.dsmc.injection import allocate, sample_flux_normal
-from vleo.dsmc.rng import stream_key
 from vleo.physics.analytic import sphere_cd_diffuse
 from vleo.physics.atmosphere import Atmosphere
-from vleo.physics.surface import Surface
+from vleo.rng import stream_key
+from vleo.walls import Surface
 
 
 @njit  # not cached: it inlines package kernels, and numba would not notice their changes

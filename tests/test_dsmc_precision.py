@@ -4,7 +4,7 @@ import trimesh
 from vleo.dsmc.precision import particles_for_target, run_dsmc_to_precision
 from vleo.errors import VleoInputError
 from vleo.physics.atmosphere import Atmosphere
-from vleo.physics.surface import Surface
+from vleo.walls import Surface
 
 
 def test_budget_scales_as_inverse_square_of_target():

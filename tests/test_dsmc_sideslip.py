@@ -20,7 +20,7 @@ from vleo.dsmc import run_dsmc
 from vleo.errors import VleoInputError
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.frames import side_direction
-from vleo.physics.surface import Surface
+from vleo.walls import Surface
 
 ATM = Atmosphere.paper_350km()
 SURFACE = Surface(0.9, 0.8)

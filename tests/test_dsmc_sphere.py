@@ -8,7 +8,7 @@ from vleo.dsmc import projected_area, run_dsmc
 from vleo.physics.analytic import sphere_cd_diffuse, sphere_cd_specular
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.sentman import mesh_forces
-from vleo.physics.surface import Surface
+from vleo.walls import Surface
 
 N = 1_000_000
 R = 0.1

@@ -8,17 +8,17 @@ import trimesh
 from numba import njit
 
 from vleo.aero import panel_loads
-from vleo.aero.flux import reemission_speed
 from vleo.dsmc import run_dsmc
 from vleo.dsmc.injection import InjectionBox, face_fluxes
-from vleo.dsmc.rng import stream_key
 from vleo.dsmc.variance import face_cells, parse_techniques, whole_faces
-from vleo.dsmc.wall import expected_reflection, mean_diffuse_speed, reflect
 from vleo.errors import VleoInputError
 from vleo.geometry.bodies import MeshResolution
 from vleo.geometry.build import reference_body, ring_body
 from vleo.physics.atmosphere import Atmosphere
-from vleo.physics.surface import CllSurface, Surface
+from vleo.rng import stream_key
+from vleo.walls import CllSurface, Surface
+from vleo.walls.maxwell_flux import reemission_speed
+from vleo.walls.maxwell_kernel import expected_reflection, mean_diffuse_speed, reflect
 
 K_SIGMA = 4.0  # every statistical assertion: within 4 standard errors (two-sided p ~ 6e-5 per check)
 VR = "wall,strata"
@@ -116,7 +116,7 @@ def test_variance_reduced_dsmc_matches_exact_panel_model(atm, body, surf):
     surface = Surface(*surf)
     res = run_dsmc(mesh, atm, surface, 200_000, seed=21, aoa_deg=aoa, threads=1, batches=16,
                    variance_reduction=VR)
-    ref = panel_loads(mesh, atm, surface, aoa, model="piclas")
+    ref = panel_loads(mesh, atm, surface, aoa, model="maxwell")
     assert res.to_dict()["variance_reduction"]["techniques"] == ["wall", "strata"]
     assert res.drag_stderr_N < 0.01 * res.drag_N
     assert _z(res.drag_N, ref.drag_N, res.drag_stderr_N) < K_SIGMA, (res.drag_N, ref.drag_N, res.drag_stderr_N)

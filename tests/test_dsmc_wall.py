@@ -2,8 +2,8 @@
 import numpy as np
 import pytest
 
-from vleo.dsmc.rng import stream_key
-from vleo.dsmc.wall import reflect
+from vleo.rng import stream_key
+from vleo.walls.maxwell_kernel import reflect
 
 
 def _hits(alpha_t, g, v_in, n_hits=20000, c_wall=500.0, seed=7):

@@ -23,7 +23,7 @@ from vleo.geometry.build import profile_body, reference_body
 from vleo.geometry.meshinfo import mesh_info, write_body
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.sentman import mesh_forces
-from vleo.physics.surface import Surface
+from vleo.walls import Surface
 
 L, V = 0.5, 4e-3
 CONTRACT = 5e-3  # the bar: 0.5 % on V, L and A_ref

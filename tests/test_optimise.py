@@ -15,7 +15,7 @@ from vleo.errors import VleoInputError
 from vleo.physics.analytic import plate_pressure_shear
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.sentman import mesh_forces, panel_forces
-from vleo.physics.surface import Surface
+from vleo.walls import Surface
 
 ATM = Atmosphere.paper_350km()
 SURFACES = (0.95, 0.80, 0.65)

@@ -14,7 +14,7 @@ from vleo.geometry.bodies import MeshResolution
 from vleo.geometry.build import profile_body
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.sentman import sentman_coefficient_vector
-from vleo.physics.surface import Surface
+from vleo.walls import Surface
 
 ATM = Atmosphere.paper_350km()
 GAMMA = np.concatenate(([-1.0, -0.3, 0.0, 0.02, 0.5, 1.0], np.random.default_rng(3).uniform(-1, 1, 40)))

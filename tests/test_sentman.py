@@ -5,7 +5,7 @@ import trimesh
 from vleo.physics.analytic import plate_pressure_shear, sphere_cd_diffuse, sphere_cd_specular
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.sentman import mesh_forces, panel_forces, sentman_coefficient_vector
-from vleo.physics.surface import Surface
+from vleo.walls import Surface
 
 S, TW_TI = 7.35, 300.0 / 1056.6
 

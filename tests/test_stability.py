@@ -23,7 +23,7 @@ from vleo.errors import VleoInputError
 from vleo.geometry.build import reference_body
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.frames import flow_direction
-from vleo.physics.surface import Surface
+from vleo.walls import Surface
 
 ATM = Atmosphere.paper_350km()
 WALL = Surface(0.95, 0.95, 300.0)

@@ -2,7 +2,8 @@ import numpy as np
 import pytest
 
 from vleo.errors import VleoInputError
-from vleo.physics.surface import Surface, momentum_accommodation
+from vleo.physics.surface import momentum_accommodation
+from vleo.walls import Surface
 
 GAMMAS = np.linspace(0.05, 1.0, 20)
 S, TW_TI = 7.35, 300.0 / 1056.6

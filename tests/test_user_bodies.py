@@ -23,8 +23,8 @@ from vleo.geometry.examples import cubesat_3u
 from vleo.geometry.meshinfo import write_body
 from vleo.geometry.user_mesh import AXIS_TURNS, fine_mesh_warning, normalise, parse_custom_bodies, preflight, user_body
 from vleo.physics.atmosphere import Atmosphere
-from vleo.physics.surface import Surface
 from vleo.study.grid import parse_body, study_cases
+from vleo.walls import Surface
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]

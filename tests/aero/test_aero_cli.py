@@ -50,7 +50,7 @@ def test_cli_writes_database(meshes, tmp_path, capsys):
 def test_cg_outside_the_body_is_a_warning(meshes, tmp_path, capsys):
     out = tmp_path / "db.csv"
     assert main(["aero", str(meshes / "cone.stl"), "--alpha-t", "1", "--g", "1", "--cg", "2,0,0", "--model",
-                 "maxwell", "--out", str(out)]) == 0
+                 "sentman", "--out", str(out)]) == 0
     assert "outside the mesh bounding box" in capsys.readouterr().err
     assert "outside" in json.loads(out.with_suffix(".json").read_text())["warnings"][0]
 

@@ -11,7 +11,7 @@ from vleo.geometry.build import reference_body, ring_body
 from vleo.physics.analytic import sphere_cd_diffuse, sphere_cd_specular
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.frames import flow_direction
-from vleo.physics.surface import Surface
+from vleo.walls import Surface
 
 ATM = Atmosphere.paper_350km()
 R = 0.1

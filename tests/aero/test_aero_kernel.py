@@ -9,10 +9,10 @@ from scipy.special import binom, gammaincc, i0e
 from scipy.special import gamma as gamma_fn
 
 from vleo.aero import panel_loads, wall_table
-from vleo.aero.flux import gamma2_sqrt_mean, half_range_moments
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.constants import K_B
-from vleo.physics.surface import Surface
+from vleo.walls import Surface
+from vleo.walls.maxwell_flux import gamma2_sqrt_mean, half_range_moments
 
 ATM = Atmosphere.paper_350km()
 SPHERE = trimesh.creation.icosphere(4, radius=0.1)
@@ -26,7 +26,7 @@ def test_full_accommodation_equals_sentman_maxwell(mesh, g, aoa, beta):
     wall at T_w. Agreement of the total force to 1e-9 of |F| (tabulation + quadrature ~1e-12)."""
     s = Surface(1.0, g)
     exact = panel_loads(mesh, ATM, s, aoa, beta, model="piclas")
-    sent = panel_loads(mesh, ATM, s, aoa, beta, model="maxwell")
+    sent = panel_loads(mesh, ATM, s, aoa, beta, model="sentman")
     scale = np.linalg.norm(sent.force_N)
     assert np.abs(exact.force_N - sent.force_N).max() < 1e-9 * scale
     assert np.abs(exact.moment_Nm - sent.moment_Nm).max() < 1e-9 * scale * 0.5
@@ -37,7 +37,7 @@ def test_full_accommodation_equals_sentman_maxwell(mesh, g, aoa, beta):
 def test_specular_wall_ignores_alpha(alpha):
     """g = 0: every hit is specular, the force is -2 n m M2 n whatever alpha_T (to 1e-12)."""
     a = panel_loads(box(), ATM, Surface(alpha, 0.0), 30.0, 5.0).force_N
-    b = panel_loads(box(), ATM, Surface(1.0, 0.0), 30.0, 5.0, model="maxwell").force_N
+    b = panel_loads(box(), ATM, Surface(1.0, 0.0), 30.0, 5.0, model="sentman").force_N
     assert np.abs(a - b).max() < 1e-12 * np.linalg.norm(b)
 
 
@@ -131,7 +131,7 @@ def test_table_reports_quadrature_accuracy():
 def test_panel_loads_builds_one_wall_table_per_free_stream_and_surface(monkeypatch):
     # the PICLas wall table (~0.2 s) is built once per (free stream, surface) in a process and shared: an
     # appendage case asks for the loads of two meshes at one surface; the loads are those of a fresh table
-    from vleo.aero import kernel
+    from vleo.walls import maxwell_table as kernel
 
     built = []
     fresh = kernel.wall_table

@@ -6,8 +6,8 @@ import trimesh
 
 from vleo.aero import panel_loads
 from vleo.physics.atmosphere import Atmosphere
-from vleo.physics.surface import Surface
 from vleo.study.aero_compare import COLUMNS, aero_vs_dsmc_table, agreement_summary
+from vleo.walls import Surface
 
 
 def test_table_columns_and_differences():

@@ -16,7 +16,7 @@ from vleo.dsmc import run_dsmc
 from vleo.geometry.build import reference_body
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.frames import flow_direction, side_direction
-from vleo.physics.surface import Surface
+from vleo.walls import Surface
 
 ATM = Atmosphere.paper_350km()
 N_PARTICLES = 1_000_000

@@ -94,8 +94,8 @@ def test_same_spec_same_optimum_bit_for_bit():
     bits for the same spec (no state carried between calls: the kernel's and the wall tables' caches)."""
     from vleo.design.freeform import optimise_freeform
     from vleo.physics.atmosphere import Atmosphere
-    from vleo.physics.surface import Surface
     from vleo.study.freeform_study import spec_config
+    from vleo.walls import Surface
 
     ff = {"symmetry": "quad", "n_polar": 3, "n_azimuth": 8, "starts": 2, "seed": 0}
     body = {"length_m": 0.5, "volume_m3": 0.004}

@@ -23,7 +23,6 @@ from vleo.physics.analytic import plate_pressure_shear
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.frames import flow_direction
 from vleo.physics.sentman import panel_forces
-from vleo.physics.surface import Surface
 from vleo.study.parts import (
     multiple_reflection_share,
     part_breakdown,
@@ -31,6 +30,7 @@ from vleo.study.parts import (
     shielding_fraction,
     square_plate_blocked_fraction,
 )
+from vleo.walls import Surface
 
 N_SIGMA = 4.0
 

@@ -14,7 +14,7 @@ from vleo.orbit.solar import parse_date, scenario
 from vleo.orbit.table import load_body
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.constants import MU_EARTH, R_EARTH
-from vleo.physics.surface import Surface
+from vleo.walls import Surface
 
 ATM = Atmosphere.paper_350km()
 WALL = Surface(0.95, 0.95, 300.0)
@@ -54,7 +54,7 @@ def test_exact_is_panel_loads(model, cylinder):
 def test_drag_of_a_table_is_the_sum_over_the_tables_own_interpolation(model):
     # _drag reuses one stencil over a body's incidences for all its node tables: the same numbers, bit for bit,
     # as interpolating each table afresh (WallTable.evaluate), on the study's grid and on a coarser one
-    from vleo.aero.kernel import wall_table
+    from vleo.walls.maxwell_table import wall_table
 
     for n_grid in (None, 65):
         tab = wall_table(ATM, WALL) if n_grid is None else wall_table(ATM, WALL, n_grid=n_grid)

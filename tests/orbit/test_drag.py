@@ -18,7 +18,7 @@ from vleo.orbit import (
 )
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.sentman import mesh_forces
-from vleo.physics.surface import Surface
+from vleo.walls import Surface
 
 
 @pytest.fixture(scope="module")

@@ -38,7 +38,7 @@ def test_pymsis_vectorised_and_cached(counted):
 def test_panel_model_tabulated_not_per_step(counted):
     from vleo.geometry.build import reference_body
     from vleo.orbit import SentmanMesh
-    from vleo.physics.surface import Surface
+    from vleo.walls import Surface
 
     mesh, _ = reference_body()
     model = SentmanMesh(mesh, Surface(0.95, 0.95))

@@ -9,9 +9,9 @@ from pathlib import Path
 from vleo.dsmc import read_dsmc_mesh
 from vleo.io import read_json, write_json
 from vleo.physics.atmosphere import Atmosphere
-from vleo.physics.surface import Surface
 from vleo.study.adapter import rule_threads, setup
 from vleo.study.appendage_study import run_case
+from vleo.walls import Surface
 
 log = setup(snakemake, numba=True)
 w, p, inp = snakemake.wildcards, snakemake.params, snakemake.input

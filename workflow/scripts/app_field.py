@@ -7,8 +7,8 @@ from vleo.dsmc import FieldSpec, read_dsmc_mesh, run_dsmc
 from vleo.dsmc.field import mid_plane_outline
 from vleo.io import read_json
 from vleo.physics.atmosphere import Atmosphere
-from vleo.physics.surface import Surface
 from vleo.study.adapter import rule_threads, setup
+from vleo.walls import Surface
 
 log = setup(snakemake, numba=True)
 w, p, out = snakemake.wildcards, snakemake.params, snakemake.output

@@ -6,9 +6,9 @@ import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow'
 from vleo.dsmc import read_dsmc_mesh
 from vleo.io import read_json
 from vleo.physics.atmosphere import Atmosphere
-from vleo.physics.surface import Surface
 from vleo.study.adapter import rule_threads, setup
 from vleo.study.appendage_study import species_rows, write_species_table
+from vleo.walls import Surface
 
 log = setup(snakemake, numba=True)
 p, out = snakemake.params, snakemake.output

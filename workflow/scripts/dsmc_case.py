@@ -7,8 +7,8 @@ from vleo.dsmc import read_dsmc_mesh, run_dsmc
 from vleo.dsmc.precision import run_dsmc_to_precision
 from vleo.io import read_json, write_json
 from vleo.physics.atmosphere import Atmosphere
-from vleo.physics.surface import Surface
 from vleo.study.adapter import rule_threads, setup
+from vleo.walls import Surface
 
 log = setup(snakemake, numba=True)
 w, p = snakemake.wildcards, snakemake.params

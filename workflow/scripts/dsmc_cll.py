@@ -7,8 +7,8 @@ from vleo.dsmc import read_dsmc_mesh, run_dsmc
 from vleo.dsmc.precision import run_dsmc_to_precision
 from vleo.io import read_json, write_json
 from vleo.physics.atmosphere import Atmosphere
-from vleo.physics.surface import CllSurface
 from vleo.study.adapter import rule_threads, setup
+from vleo.walls import CllSurface
 
 log = setup(snakemake, numba=True)
 w, p, i = snakemake.wildcards, snakemake.params, snakemake.input

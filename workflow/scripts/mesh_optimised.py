@@ -10,8 +10,8 @@ from vleo.geometry.bodies import MeshResolution
 from vleo.geometry.build import profile_file_body, write_with_png
 from vleo.io import read_json
 from vleo.physics.atmosphere import Atmosphere
-from vleo.physics.surface import Surface
 from vleo.study.adapter import setup
+from vleo.walls import Surface
 
 log = setup(snakemake)
 w, p, out = snakemake.wildcards, snakemake.params, snakemake.output

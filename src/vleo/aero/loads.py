@@ -7,16 +7,20 @@ from dataclasses import dataclass, field
 import numpy as np
 import trimesh
 
-from vleo.aero.assemble import assemble_tabulated
-from vleo.aero.kernel import WallTable, shared_wall_table
 from vleo.aero.shading import lit_panels, panel_samples, ray_intersector
 from vleo.errors import VleoInputError
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.frames import flow_direction, lift_direction, side_direction, wind_frame
 from vleo.physics.sentman import panel_forces
-from vleo.physics.surface import CllSurface, Surface
+from vleo.walls import WALL_LAWS, CllSurface, Surface
+from vleo.walls.maxwell_table import WallTable
+from vleo.walls.panel import panel_totals
 
-MODELS = ("piclas", "maxwell", "appendix_b", "cll")
+# the panel models: every wall law's exact stress (vleo.walls), and Sentman's approximations of the Maxwell wall
+# ("sentman": a fraction g diffuse at alpha_T = 1, the rest specular; "appendix_b": the paper's sigma, sigma')
+SENTMAN_MODELS = ("sentman", "appendix_b")
+MODELS = tuple(WALL_LAWS) + SENTMAN_MODELS
+DEPRECATED_MODELS = {"piclas": "maxwell"}  # the Maxwell wall's exact panel model, as it was called before
 SHADING = ("auto", "on", "off")
 CP_MIN_TRANSVERSE = 1e-9  # |F_transverse| / |F| below this: no line of action across the axis, cp_x = nan
 
@@ -140,6 +144,13 @@ def centre_of_pressure_x(force, moment, ref_point) -> float:
     return float(ref_point[0] + (moment[2] * fy - moment[1] * fz) / ft2)
 
 
+def canonical_model(model: str) -> str:
+    """The panel model's name with the deprecated aliases (DEPRECATED_MODELS) mapped; VleoInputError if unknown."""
+    model = DEPRECATED_MODELS.get(model, model)
+    _check_choice("model", model, MODELS)
+    return model
+
+
 def _check_choice(name, value, allowed):
     if value not in allowed:
         raise VleoInputError(f"unknown {name} {value!r} (use one of {', '.join(map(repr, allowed))})")
@@ -155,38 +166,32 @@ def _shading_mode(shading) -> str:
 
 
 def check_model_surface(model, surface) -> None:
-    """model "cll" takes a CllSurface, the others a Maxwell Surface."""
-    if model == "cll" and not isinstance(surface, CllSurface):
-        raise VleoInputError("model 'cll' needs a CllSurface(alpha_n, sigma_t) (the CLL wall)")
-    if model != "cll" and not isinstance(surface, Surface):
-        raise VleoInputError(f"model {model!r} needs a Maxwell Surface(alpha_t, g); a CllSurface goes with model 'cll'")
-
-
-def _panel_totals(am, forces, centres, ref):
-    """Total force, moment about ref, per-panel pressure and shear from per-panel forces (Sentman-type
-    models, which give no heat flux)."""
-    normal_part = np.einsum("ij,ij->i", forces, am.normals)
-    shear = np.linalg.norm(forces - normal_part[:, None] * am.normals, axis=1) / am.areas
-    return (forces.sum(axis=0), np.cross(centres - ref, forces).sum(axis=0), -normal_part / am.areas, shear,
-            float("nan"))
+    """A wall law's model takes that law's parameters (e.g. "cll" a CllSurface); the Sentman models a Maxwell
+    Surface."""
+    law = WALL_LAWS.get(model, WALL_LAWS["maxwell"])
+    if not isinstance(surface, law.surface_type):
+        args = ", ".join(p.name for p in law.parameters)
+        raise VleoInputError(f"model {model!r} needs a {law.surface_type.__name__}({args}) (the {law.name} wall; "
+                             f"each wall law's parameters go with its own model)")
 
 
 def panel_loads(mesh, atm: Atmosphere, surface: Surface | CllSurface, aoa_deg: float = 0.0, sideslip_deg: float = 0.0,
-                model: str = "piclas", ref_point=None, a_ref_m2: float | None = None,
+                model: str = "maxwell", ref_point=None, a_ref_m2: float | None = None,
                 l_ref_m: float | None = None, shading="auto", shading_samples: int = 1,
                 table: WallTable | None = None) -> AeroLoads:
     """Free-molecular loads of a closed mesh (trimesh.Trimesh, (vertices, faces), a path or an AeroMesh).
 
-    model: "piclas" (exact PICLas Maxwell wall, vleo.dsmc.wall), "maxwell" (Sentman, alpha_T = 1),
-        "appendix_b" (Sentman with the paper's Appendix-B sigma, sigma'), "cll" (exact Cercignani-Lampis-Lord
-        wall of vleo.dsmc.cll, `surface` a CllSurface; vleo.physics.cll, docs/cll.md; heat not modelled: nan).
+    model: a wall law of vleo.walls, its exact panel stress: "maxwell" (PICLas Maxwell wall, vleo.walls.maxwell;
+        "piclas" is its deprecated alias) or "cll" (Cercignani-Lampis-Lord, `surface` a CllSurface; docs/cll.md;
+        heat not modelled: nan); or a Sentman approximation of the Maxwell wall: "sentman" (alpha_T = 1) or
+        "appendix_b" (Sentman with the paper's Appendix-B sigma, sigma').
     ref_point: moment reference point, m (default: the volume centroid).
     a_ref_m2, l_ref_m: default frontal area along +x and body length along x.
     shading: "auto" (ray-cast unless the mesh is convex), "on" (always), "off" (never).
     shading_samples: sample points per panel edge (1: the centroid; k: k^2 equal-area samples).
-    table: a WallTable of (atm, surface) to reuse across attitudes (piclas only).
+    table: a WallTable of (atm, surface) to reuse across attitudes (maxwell only).
     """
-    _check_choice("model", model, MODELS)
+    model = canonical_model(model)
     check_model_surface(model, surface)
     mode = _shading_mode(shading)
     for name, v in (("angle of attack", aoa_deg), ("sideslip", sideslip_deg)):
@@ -218,23 +223,16 @@ def panel_loads(mesh, atm: Atmosphere, surface: Surface | CllSurface, aoa_deg: f
         front_area = am.areas[front].sum()
         shaded = float((am.areas[front] * (1.0 - frac)).sum() / front_area) if front_area > 0 else 0.0
 
-    if model == "piclas":
-        if table is None:  # built once per (free stream, surface) in a process: an appendage case asks twice
-            table = shared_wall_table(atm, surface)
-        forces, pressure, shear, force, moment, heat = assemble_tabulated(
-            am.normals, am.areas, lit, centres, u, ref, table.pressure_Pa, table.shear_Pa, table.heat_W_m2)
-    elif model == "cll":
-        from vleo.physics.cll import cll_panel_forces
-
-        rot = wind_frame(aoa_deg, sideslip_deg)  # as below: the CLL panel stress is isotropic about n
-        forces = cll_panel_forces(am.normals @ rot.T, am.areas * lit, atm, surface.alpha_n, surface.sigma_t,
-                                  surface.wall_temperature_K, 0.0) @ rot
-        force, moment, pressure, shear, heat = _panel_totals(am, forces, centres, ref)
+    rot = wind_frame(aoa_deg, sideslip_deg)  # rot @ u = +x: the free stream of the models that fly along +x only
+    if model in WALL_LAWS:
+        forces, pressure, shear, force, moment, heat = WALL_LAWS[model].panel_stress(
+            am.normals, am.areas, lit, centres, u, ref, rot, atm, surface, table)
     else:
-        # vleo.physics.sentman flies along flow_direction(aoa) only: turn the body so the free stream is +x
-        rot = wind_frame(aoa_deg, sideslip_deg)  # rot @ u = +x; the models are isotropic about n
-        forces = panel_forces(am.normals @ rot.T, am.areas * lit, atm, surface, 0.0, model) @ rot
-        force, moment, pressure, shear, heat = _panel_totals(am, forces, centres, ref)
+        # vleo.physics.sentman flies along flow_direction(aoa) only: the body turned so the free stream is +x (the
+        # models are isotropic about n); its "maxwell" is Sentman's mix, the model "sentman" here
+        sentman_model = "maxwell" if model == "sentman" else model
+        forces = panel_forces(am.normals @ rot.T, am.areas * lit, atm, surface, 0.0, sentman_model) @ rot
+        forces, pressure, shear, force, moment, heat = panel_totals(am.normals, am.areas, forces, centres, ref)
     return AeroLoads(model=model, aoa_deg=float(aoa_deg), sideslip_deg=float(sideslip_deg), force_N=force,
                      moment_Nm=moment, ref_point_m=ref, drag_N=float(force @ u),
                      lift_N=float(force @ lift_direction(aoa_deg, sideslip_deg)),

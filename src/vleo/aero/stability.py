@@ -26,9 +26,9 @@ import numpy as np
 import pandas as pd
 
 from vleo.aero.database import database
-from vleo.aero.kernel import wall_table
 from vleo.aero.loads import AeroMesh, panel_loads
 from vleo.errors import VleoInputError
+from vleo.walls.maxwell_table import wall_table
 
 DERIVATIVE_STEP_DEG = 0.25  # central difference of the exact (noise-free) model
 # (chi, beta) where the roll moment is taken: off the symmetry planes of the square shapes (b), (c)
@@ -205,7 +205,7 @@ def stability(mesh, atm, surface, cg=None, offset_pct_L: float | None = None, ra
     angles = attitude_range(range_deg, step_deg)
     if table is None:
         table = wall_table(atm, surface)
-    kw = dict(model="piclas", ref_point=cg_m, a_ref_m2=a_ref_m2, l_ref_m=l_ref_m, shading=shading, table=table)
+    kw = dict(model="maxwell", ref_point=cg_m, a_ref_m2=a_ref_m2, l_ref_m=l_ref_m, shading=shading, table=table)
     pitch = database(am, atm, surface, angles, 0.0, **kw)
     yaw = database(am, atm, surface, 0.0, angles, **kw)
     h = DERIVATIVE_STEP_DEG

@@ -89,9 +89,12 @@ def add_parser(sub):
     p.add_argument("--aoa", default="0", help="angles of attack, degrees: start:stop:step, a value or a list")
     p.add_argument("--sideslip", default="0", help="sideslip angles, degrees: start:stop:step, a value or a list")
     p.add_argument("--cg", default=None, help="moment reference point x,y,z in m (default: volume centroid)")
+    from vleo.walls import WALL_MODELS
+
     p.add_argument("--model", default=None,
-                   help="piclas (exact DSMC Maxwell wall; default with --wall-model maxwell), maxwell or appendix_b "
-                        "(Sentman variants), cll (exact CLL wall; default and only choice with --wall-model cll)")
+                   help=f"panel model: the exact stress of the wall law ({', '.join(WALL_MODELS)}; the default, the "
+                        f"law of --wall-model), or a Sentman approximation of the maxwell wall: sentman (alpha_T = 1) "
+                        f"or appendix_b (the paper's sigma, sigma'); piclas: deprecated name of maxwell")
     add_panel_options(p)
     p.add_argument("--shading-samples", type=int, default=1, help="shading sample points per panel edge")
     p.add_argument("--png", action="store_true", help="also write OUT.png: C_D and C_pitch over the attitudes")
@@ -140,8 +143,9 @@ def run(args) -> int:
     from vleo.io import atomic_path, write_json
 
     t0 = time.perf_counter()
-    from vleo.aero import MODELS, AeroMesh, database
-    from vleo.aero.kernel import shared_wall_table
+    from vleo.aero import AeroMesh, database
+    from vleo.aero.loads import DEPRECATED_MODELS, MODELS, SENTMAN_MODELS
+    from vleo.walls.maxwell_table import shared_wall_table
 
     # --- every input check before any work or output
     out = Path(args.out)
@@ -152,13 +156,17 @@ def run(args) -> int:
     if not np.isfinite(args.wall_temperature) or args.wall_temperature <= 0:
         raise VleoInputError(f"--wall-temperature must be > 0 K, got {args.wall_temperature!r}")
     surface = wall_surface(args, args.wall_temperature)
+    if args.model in DEPRECATED_MODELS:
+        print(f"vleo aero: note: --model {args.model} is deprecated, use --model {DEPRECATED_MODELS[args.model]}",
+              file=sys.stderr)
+        args.model = DEPRECATED_MODELS[args.model]
     if args.model is None:
-        args.model = "cll" if surface.model == "cll" else "piclas"
+        args.model = surface.model
     if args.model not in MODELS:
         raise VleoInputError(f"unknown model {args.model!r} (use one of {', '.join(MODELS)})")
-    if (args.model == "cll") != (surface.model == "cll"):
+    if args.model != surface.model and not (args.model in SENTMAN_MODELS and surface.model == "maxwell"):
         raise VleoInputError(f"--model {args.model} does not go with --wall-model {args.wall_model} "
-                             "(--model cll is the CLL wall's panel model, the others are Maxwell walls)")
+                             "(a wall law's model takes that law's wall; sentman and appendix_b the maxwell wall)")
     if args.shading not in ("auto", "on", "off"):
         raise VleoInputError(f"--shading must be auto, on or off, got {args.shading!r}")
     if args.shading_samples < 1:
@@ -183,7 +191,7 @@ def run(args) -> int:
         print(f"vleo aero: warning: {w}", file=sys.stderr)
 
     # --- compute, then write
-    table = shared_wall_table(atm, surface) if args.model == "piclas" else None  # once per surface in a process
+    table = shared_wall_table(atm, surface) if args.model == "maxwell" else None  # once per surface in a process
     df = database(am, atm, surface, aoa, beta, args.model, cg, args.a_ref, args.l_ref, args.shading,
                   args.shading_samples, table)
     ref = am.volume_centroid_m if cg is None else cg

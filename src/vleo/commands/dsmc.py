@@ -9,40 +9,35 @@ from vleo import preflight as pf
 from vleo.errors import VleoInputError
 from vleo.io import write_json
 from vleo.physics.atmosphere import Atmosphere
-from vleo.physics.surface import make_surface
+from vleo.walls import DEFAULT_WALL, WALL_LAWS, law_of, make_surface, parameter_names
 
-WALL_OPTION_NAMES = {"wall_model": "--wall-model", "alpha_t": "--alpha-t", "g": "--g", "alpha_n": "--alpha-n",
-                     "sigma_t": "--sigma-t"}
+WALL_OPTION_NAMES = {"wall_model": "--wall-model"} | {p.name: p.option for law in WALL_LAWS.values()
+                                                       for p in law.parameters}
 
 
 def add_wall_options(p) -> None:
-    """--wall-model maxwell|cll with --alpha-t/--g (maxwell) or --alpha-n/--sigma-t (cll); shared with `vleo aero`."""
-    p.add_argument("--wall-model", default="maxwell",
-                   help="maxwell (PICLas Maxwell wall: --alpha-t, --g) or cll (Cercignani-Lampis-Lord: --alpha-n, "
-                        "--sigma-t); docs/cll.md")
-    p.add_argument("--alpha-t", type=float, default=None,
-                   help="maxwell: energy accommodation alpha_T in [0, 1] (required with maxwell)")
-    p.add_argument("--g", type=float, default=None,
-                   help="maxwell: diffuse fraction g (PICLas MomentumACC) in [0, 1] (required with maxwell)")
-    p.add_argument("--alpha-n", type=float, default=None,
-                   help="cll: normal energy accommodation alpha_n in [0, 1] (required with cll)")
-    p.add_argument("--sigma-t", type=float, default=None,
-                   help="cll: tangential momentum accommodation sigma_t in [0, 1] (required with cll)")
+    """--wall-model LAW and every registered law's coefficients (vleo.walls); shared with `vleo aero`, `vleo
+    stability`."""
+    laws = "; ".join(f"{law.name} ({law.doc}: {', '.join(q.option for q in law.parameters)})"
+                     for law in WALL_LAWS.values())
+    p.add_argument("--wall-model", default=DEFAULT_WALL, choices=list(WALL_LAWS), help=f"wall law: {laws}")
+    for law in WALL_LAWS.values():
+        for q in law.parameters:
+            p.add_argument(q.option, dest=q.name, type=float, default=None,
+                           help=f"{law.name}: {q.help} (required with {law.name})")
 
 
 def wall_surface(args, wall_temperature_K):
-    """Surface or CllSurface of the wall options; VleoInputError naming the option (mixed, missing, out of
-    [0, 1], unknown model)."""
-    for opt in ("alpha_t", "g", "alpha_n", "sigma_t"):
-        pf.number(WALL_OPTION_NAMES[opt], getattr(args, opt), 0.0, 1.0)
-    return make_surface(args.wall_model, args.alpha_t, args.g, args.alpha_n, args.sigma_t, wall_temperature_K,
-                        names=WALL_OPTION_NAMES)
+    """The parameter record of the wall options' law; VleoInputError naming the option (mixed, missing, out of
+    [0, 1])."""
+    coefficients = {name: getattr(args, name) for name in parameter_names()}
+    for name, v in coefficients.items():
+        pf.number(WALL_OPTION_NAMES[name], v, 0.0, 1.0)
+    return make_surface(args.wall_model, wall_temperature_K, names=WALL_OPTION_NAMES, **coefficients)
 
 
 def wall_label(surface) -> str:
-    if surface.model == "cll":
-        return f"CLL alpha_n = {surface.alpha_n:g}, sigma_t = {surface.sigma_t:g}"
-    return f"alpha_T = {surface.alpha_t:g}, g = {surface.g:g}"
+    return law_of(surface).label(surface)
 
 
 def add_parser(sub):

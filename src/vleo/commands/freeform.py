@@ -84,7 +84,7 @@ def _run(args, spec, outputs) -> int:
     from vleo.design.freeform import optimise_freeform
     from vleo.io import write_json
     from vleo.physics.atmosphere import Atmosphere
-    from vleo.physics.surface import Surface
+    from vleo.walls import Surface
 
     atm = pf.atmosphere_input("--atmosphere", args.atmosphere) if args.atmosphere else Atmosphere.paper_350km()
     surface = Surface(args.alpha_t, args.g, args.wall_temperature)

@@ -11,7 +11,7 @@ from vleo.design.optimise import OBJECTIVES, optimise_profile
 from vleo.design.profile_drag import GAS_MODELS
 from vleo.errors import VleoInputError
 from vleo.physics.atmosphere import Atmosphere
-from vleo.physics.surface import Surface
+from vleo.walls import Surface
 
 
 def add_parser(sub):

@@ -45,7 +45,7 @@ def run(args) -> int:
     from vleo import __version__
     from vleo.commands.aero import check_references, free_stream, parse_point
     from vleo.io import atomic_path, write_json
-    from vleo.physics.surface import Surface
+    from vleo.walls import Surface
 
     t0 = time.perf_counter()
     # --- every input check before any work or output

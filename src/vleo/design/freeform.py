@@ -26,7 +26,7 @@ from vleo.design.freeform_geometry import SYMMETRIES, normal_set, polytope, poly
 from vleo.errors import VleoInputError
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.frames import flow_direction
-from vleo.physics.surface import Surface
+from vleo.walls import Surface
 
 MIN_HALF_WIDTH_M = 1e-3  # every body contains a 1 mm ball at its mid-length point: never empty or flat
 MIN_TAIL_END_M = 1e-3  # the tail must not close to an edge (as vleo.design.optimise's min_end_height_m)

@@ -10,7 +10,7 @@ import pandas as pd
 
 from vleo.design.freeform import FreeformSpec, optimise_freeform
 from vleo.physics.atmosphere import Atmosphere
-from vleo.physics.surface import Surface
+from vleo.walls import Surface
 
 DEFAULT_RESOLUTIONS = ((6, 16), (12, 16))
 DEFAULT_SYMMETRIES = ("axisymmetric", "mirror")

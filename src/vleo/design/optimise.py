@@ -27,7 +27,7 @@ from vleo.design.volume import SHAPES, projected_area, volume_cut, volume_revolv
 from vleo.errors import VleoInputError
 from vleo.io import atomic_path, write_json
 from vleo.physics.atmosphere import Atmosphere
-from vleo.physics.surface import Surface
+from vleo.walls import Surface
 
 OBJECTIVES = ("paper", "body", "piclas")
 # paper: the 2D drag function D (Sentman + Appendix B); body: the Sentman drag of the 3D body; piclas: the
@@ -121,7 +121,7 @@ def optimise_profile(shape: str, tail_pct: float, surface, atm: Atmosphere | Non
 
     shape: 'a' revolved, 'b' square extrusion, 'c' extrusion cut by the cylinder r = f_max.
     tail_pct: 0, 25, 50, 75 (any value in [0, 100)): rear share of L that is the fixed 8-deg tail.
-    surface: vleo.physics.surface.Surface (alpha_T, g, wall temperature), or alpha_T = g as one number.
+    surface: vleo.walls.Surface (alpha_T, g, wall temperature), or alpha_T = g as one number.
     objective: 'paper' (the 2D drag function D), 'body' (the Sentman drag of the 3D body) or 'piclas' (the
         3D body's drag under the DSMC's own wall kernel, `vleo.aero`; the whole atmosphere, gas_model unused).
     gas_model: 'mixture' (B summed over the species) or 'single' (one gas of molar_mass_kg_mol).

@@ -22,7 +22,8 @@ from vleo.errors import VleoInputError
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.constants import R_GAS
 from vleo.physics.sentman import sentman_coefficient_vector
-from vleo.physics.surface import Surface, incident_momenta, momentum_accommodation
+from vleo.physics.surface import incident_momenta, momentum_accommodation
+from vleo.walls import Surface
 
 GAS_MODELS = ("mixture", "single")
 SECTION_MODELS = ("appendix_b", "piclas")  # B(gamma) from Sentman + Appendix B, or the DSMC's exact wall kernel

@@ -17,12 +17,12 @@ from __future__ import annotations
 import numpy as np
 
 from vleo.physics.atmosphere import Atmosphere
-from vleo.physics.surface import Surface
+from vleo.walls import Surface
 
 
 def _lagrange_weights(gamma, n: int):
     """Stencil start i and the cubic weights (and their d/dgamma) of WallTable.evaluate on n grid points."""
-    from vleo.aero.kernel import lagrange_stencil
+    from vleo.walls.maxwell_table import lagrange_stencil
 
     h = 2.0 / (n - 1)
     i, t, w = lagrange_stencil(gamma, n)
@@ -34,7 +34,7 @@ def _lagrange_weights(gamma, n: int):
 def _wall_table(atm: Atmosphere, surface: Surface):
     """vleo.aero.wall_table, kept per (atmosphere, surface) in the process: a free-form optimisation builds
     the same table five times (its coefficients and four revolved starting designs), ~0.5 s CPU each."""
-    from vleo.aero.kernel import shared_wall_table
+    from vleo.walls.maxwell_table import shared_wall_table
 
     return shared_wall_table(atm, surface)
 

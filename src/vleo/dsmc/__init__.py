@@ -6,18 +6,20 @@ from vleo.dsmc._cache import apply_cache_policy, refresh_numba_cache
 
 refresh_numba_cache()  # before any kernel loads from the cache (see _cache.py: drops it only when stale and unused)
 
+from vleo import rng as _rng  # noqa: E402
 from vleo.dsmc import bvh as _bvh  # noqa: E402
 from vleo.dsmc import injection as _injection  # noqa: E402
-from vleo.dsmc import rng as _rng  # noqa: E402
 from vleo.dsmc import trace as _trace  # noqa: E402
-from vleo.dsmc import wall as _wall  # noqa: E402
 from vleo.dsmc.api import DsmcResult, run_dsmc  # noqa: E402
 from vleo.dsmc.bvh import Bvh, build_bvh  # noqa: E402
 from vleo.dsmc.closed_mesh import ClosedMesh, read_dsmc_mesh  # noqa: E402
 from vleo.dsmc.field import FieldSpec, FlowField, write_field_outputs  # noqa: E402
 from vleo.dsmc.mesh import check_closed, load_mesh, projected_area  # noqa: E402
+from vleo.walls import cll_kernel as _cll_kernel  # noqa: E402
+from vleo.walls import kernel as _wall_kernel  # noqa: E402
+from vleo.walls import maxwell_kernel as _maxwell_kernel  # noqa: E402
 
-apply_cache_policy(_rng, _bvh, _injection, _wall, _trace)
+apply_cache_policy(_rng, _bvh, _injection, _maxwell_kernel, _cll_kernel, _wall_kernel, _trace)
 
 __all__ = ["DsmcResult", "run_dsmc", "Bvh", "build_bvh", "FieldSpec", "FlowField", "write_field_outputs",
            "check_closed", "load_mesh", "projected_area", "ClosedMesh", "read_dsmc_mesh"]

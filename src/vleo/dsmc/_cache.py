@@ -1,5 +1,5 @@
 """Keep numba's on-disk cache honest: numba re-validates a cached kernel only against its own source
-file, not against the kernels it inlines from other files (trace.py inlines bvh.py, wall.py, ...). A stamp
+file, not against the kernels it inlines from other files (trace.py inlines bvh.py, the wall laws, ...). A stamp
 of all kernel sources sits beside the cache; when it differs from the sources, the package's cache is
 stale and is dropped.
 
@@ -24,18 +24,23 @@ import os
 from pathlib import Path
 
 _HERE = Path(__file__).parent
+_ROOT = _HERE.parent  # the vleo package: the kernels inline the counter RNG (vleo/rng.py) and the wall laws
 _CACHE = _HERE / "__pycache__"
 _STAMP = _CACHE / "kernels.sha256"
-# every module whose code a cached kernel compiles in (njit functions, intrinsics, the records' field types)
-_KERNELS = ("rng.py", "records.py", "simd.py", "claim.py", "bvh.py", "injection.py", "wall.py", "cll.py",
-            "trace.py", "bench.py")
+# every module whose code a cached kernel compiles in (njit functions, intrinsics, the records' field types),
+# relative to the vleo package
+_KERNELS = ("rng.py", "walls/maxwell_kernel.py", "walls/cll_kernel.py", "walls/kernel.py", "walls/law.py",
+            "walls/maxwell.py", "walls/cll.py", "dsmc/records.py", "dsmc/simd.py", "dsmc/claim.py", "dsmc/bvh.py",
+            "dsmc/injection.py", "dsmc/trace.py", "dsmc/bench.py")
+# the caches of the kernels that inline code of other files: the DSMC's, and the wall laws' dispatch (reemit)
+_CACHED_DIRS = ("dsmc", "walls")
 
 _lock_file = None  # open for the life of the process: its shared lock marks the cache as in use
 _use_disk_cache: bool | None = None  # decided once per process
 
 
 def _digest() -> str:
-    return hashlib.sha256(b"".join((_HERE / k).read_bytes() for k in _KERNELS)).hexdigest()
+    return hashlib.sha256(b"".join((_ROOT / k).read_bytes() for k in _KERNELS)).hexdigest()
 
 
 def _stamp_matches(digest: str) -> bool:
@@ -44,8 +49,10 @@ def _stamp_matches(digest: str) -> bool:
 
 def _drop_cache(digest: str) -> None:
     """Delete the cached kernels, then write the new stamp (atomically: a reader sees old or new)."""
-    for f in list(_CACHE.glob("*.nbi")) + list(_CACHE.glob("*.nbc")):
-        f.unlink(missing_ok=True)
+    for d in _CACHED_DIRS:
+        cache = _ROOT / d / "__pycache__"
+        for f in list(cache.glob("*.nbi")) + list(cache.glob("*.nbc")):
+            f.unlink(missing_ok=True)
     tmp = _STAMP.with_name(f"{_STAMP.name}.{os.getpid()}.tmp")
     tmp.write_text(digest)
     os.replace(tmp, _STAMP)

@@ -19,14 +19,13 @@ from threadpoolctl import threadpool_limits
 
 from vleo.dsmc import variance as vr_mod
 from vleo.dsmc.bvh import Bvh, build_bvh
-from vleo.dsmc.field import FieldSpec, FlowField
+from vleo.dsmc.field import FlowField
 from vleo.dsmc.injection import InjectionBox, allocate, face_fluxes
 from vleo.dsmc.mesh import as_dsmc_mesh, body_length, check_closed, is_convex, projected_area
+from vleo.dsmc.options import Attitude, Outputs, Sampling, options_from_keywords
 from vleo.dsmc.records import (
     NO_FIRST_FLIGHTS,
     NO_FIRST_HITS,
-    WALL_CLL,
-    WALL_MAXWELL,
     FieldTally,
     FirstFlights,
     Gas,
@@ -56,7 +55,7 @@ from vleo.errors import VleoInputError
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.constants import K_B
 from vleo.physics.frames import flow_direction, lift_direction, side_direction
-from vleo.physics.surface import CllSurface, Surface, make_surface
+from vleo.walls import WALL_LAWS, CllSurface, Surface, law_of, make_surface, wall_law
 
 MAX_SLOTS = 16  # work slots (fixed, so results do not depend on the thread count)
 SLOT_TALLY_BYTES = 64 * 2**20
@@ -65,7 +64,6 @@ N_CHUNKS = 16  # kernel calls per run (progress bar steps); fixed for the same r
 # their trees outgrow the core's cache, and rays cast one after another then share its nodes. Smaller trees
 # stay in cache, and the ordering would cost more than it saves. Same numbers either way.
 SORTED_FIRST_MIN_TRIANGLES = 65536
-DEFAULT_MAX_REFLECTIONS = 100_000
 
 
 @dataclass
@@ -176,10 +174,11 @@ class DsmcResult:
             return v.tolist() if isinstance(v, np.ndarray) else v
 
         out = {k: plain(getattr(self, k)) for k in _JSON_KEYS}
+        law = wall_law(self.wall_model)
+        surface = law.surface_type(*(getattr(self, p.name) for p in law.parameters), self.wall_temperature_K)
         out["speed_conservation"] = {
             "max_rel_speed_change": self.max_rel_speed_change,
-            "expected_exact": bool(self.g == 0.0 or self.alpha_t == 0.0) if self.wall_model == "maxwell"
-            else bool(self.alpha_n == 0.0 and self.sigma_t == 0.0),
+            "expected_exact": law.energy_conserved(surface),
         }
         out |= {k: plain(getattr(self, k)) for k in _JSON_KEYS_SIDESLIP}
         out |= {k: getattr(self, k) for k in _JSON_KEYS_WALL}
@@ -200,8 +199,9 @@ def _validate(mesh, atm, surface, n_particles, seed, aoa_deg, sideslip_deg, thre
               profile_bins, inject_faces):
     """The checked closed mesh (trimesh.Trimesh or ClosedMesh); VleoInputError naming the first bad input."""
     tm = check_closed(as_dsmc_mesh(mesh))
-    if not isinstance(atm, Atmosphere) or not isinstance(surface, (Surface, CllSurface)):
-        raise VleoInputError("atm must be a vleo Atmosphere and surface a vleo Surface or CllSurface")
+    if not isinstance(atm, Atmosphere) or not any(type(surface) is law.surface_type for law in WALL_LAWS.values()):
+        raise VleoInputError(f"atm must be a vleo Atmosphere and surface the parameters of a wall law of vleo.walls "
+                             f"({', '.join(law.surface_type.__name__ for law in WALL_LAWS.values())})")
     if int(batches) != batches or batches < 2:
         raise VleoInputError(f"batches must be an integer >= 2, got {batches!r}")
     if int(n_particles) != n_particles or n_particles < batches:
@@ -247,10 +247,8 @@ def _plan_injection(tm, atm, surface, drift, field, inject_faces, n_per_batch, b
     g = len(ks)  # every group starts on its whole face
     inj = Injection(ks.astype(np.int64), fs.astype(np.int64), grp_offset, grp_weight, box.lo, box.hi, drift,
                     np.tile(box.lo, (g, 1)), np.tile(box.hi, (g, 1)), np.zeros(g), np.ones(g))
-    if isinstance(surface, CllSurface):
-        wall = Wall(WALL_CLL, 0.0, 0.0, float(surface.alpha_n), float(surface.sigma_t), c_wall)
-    else:
-        wall = Wall(WALL_MAXWELL, float(surface.alpha_t), float(surface.g), 0.0, 0.0, c_wall)
+    law = law_of(surface)
+    wall = Wall(law.kernel_id, np.array(law.kernel_params(surface)), c_wall)  # an array: parfors take no tuples
     return box, flux, inj, Gas(masses, c_gas), wall
 
 
@@ -442,7 +440,7 @@ def _reduce(tm, atm, bvh, frame, a_ref_m2, tallies, field_rec, profile_rec, prof
     return res
 
 
-def _resolve_surface(surface, wall_model, alpha_n, sigma_t):
+def _resolve_surface(surface, wall_model=None, alpha_n=None, sigma_t=None):
     """The wall of run_dsmc's arguments: `surface` as given (Surface: Maxwell, CllSurface: CLL), or with
     wall_model="cll" a CllSurface(alpha_n, sigma_t) at the default wall temperature (surface None) or at
     the wall temperature of a CllSurface `surface`."""
@@ -482,19 +480,20 @@ def blas_on_one_thread(run):
 
 
 @blas_on_one_thread
-def run_dsmc(mesh, atm: Atmosphere, surface: Surface | CllSurface | None, n_particles: int, seed: int = 0,
-             aoa_deg: float = 0.0,
-             a_ref_m2: float | None = None, threads: int | None = None, batches: int = 32,
-             field: FieldSpec | None = None, progress: bool = False, moment_point=None,
-             max_reflections: int = DEFAULT_MAX_REFLECTIONS, inject_faces: str = "all",
-             bvh: Bvh | None = None, profile_bins: int = 50, convex_shortcut: bool = True,
-             sideslip_deg: float = 0.0, wall_model: str | None = None, alpha_n: float | None = None,
-             sigma_t: float | None = None, variance_reduction=None,
-             pilot_max_reflections: int | None = None, face_groups=None, first_hits: bool = False) -> DsmcResult:
+def run_dsmc(mesh, atm: Atmosphere, surface, n_particles: int, seed: int = 0, attitude: Attitude | None = None,
+             sampling: Sampling | None = None, outputs: Outputs | None = None, bvh: Bvh | None = None,
+             **keywords) -> DsmcResult:
     """Collisionless DSMC of `mesh` (trimesh.Trimesh, ClosedMesh, (vertices, faces) or a path) in the free
-    stream `atm` with the wall `surface`: a `Surface(alpha_t, g)` (PICLas Maxwell wall) or a `CllSurface(alpha_n,
-    sigma_t)` (Cercignani-Lampis-Lord, docs/cll.md). Equivalently wall_model="cll" with alpha_n, sigma_t
-    (surface None: default wall temperature; or a CllSurface whose wall temperature is kept).
+    stream `atm` with the wall `surface`: the parameters of a wall law of vleo.walls, e.g. `Surface(alpha_t, g)`
+    (PICLas Maxwell wall) or `CllSurface(alpha_n, sigma_t)` (Cercignani-Lampis-Lord, docs/cll.md). Equivalently
+    wall_model="cll" with alpha_n, sigma_t (surface None: default wall temperature; or a CllSurface whose wall
+    temperature is kept).
+
+    The options come in three records of vleo.dsmc.options: attitude (aoa_deg, sideslip_deg), sampling (threads,
+    batches, max_reflections, inject_faces, convex_shortcut, variance_reduction, pilot_max_reflections) and outputs
+    (a_ref_m2, moment_point, field, profile_bins, face_groups, first_hits, progress); each of their fields may also
+    be given as a keyword (run_dsmc(..., aoa_deg=10, batches=16)), which replaces the record's value.
+    bvh: a tree of this mesh built before (vleo.dsmc.bvh.build_bvh), to reuse across runs.
 
     n_particles: test particles in total (rounded down to a multiple of `batches`).
     aoa_deg, sideslip_deg: free stream u = (cos chi cos beta, sin chi cos beta, sin beta) (vleo.physics.frames).
@@ -521,13 +520,22 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface | CllSurface | None, n_part
         `field` (the first-hit run's flow field would end at the first hits).
     """
     t_start = time.perf_counter()
-    surface = _resolve_surface(surface, wall_model, alpha_n, sigma_t)
+    attitude, sampling, outputs, wall_keywords = options_from_keywords(attitude or Attitude(), sampling or Sampling(),
+                                                                       outputs or Outputs(), keywords)
+    aoa_deg, sideslip_deg = attitude.aoa_deg, attitude.sideslip_deg
+    threads, batches, max_reflections = sampling.threads, sampling.batches, sampling.max_reflections
+    inject_faces, convex_shortcut = sampling.inject_faces, sampling.convex_shortcut
+    variance_reduction, pilot_max_reflections = sampling.variance_reduction, sampling.pilot_max_reflections
+    a_ref_m2, moment_point, field, profile_bins = outputs.a_ref_m2, outputs.moment_point, outputs.field, \
+        outputs.profile_bins
+    face_groups, first_hits, progress = outputs.face_groups, outputs.first_hits, outputs.progress
+    surface = _resolve_surface(surface, **wall_keywords)
     tm = _validate(mesh, atm, surface, n_particles, seed, aoa_deg, sideslip_deg, threads, batches,
                    max_reflections, profile_bins, inject_faces)
     techniques = vr_mod.parse_techniques(variance_reduction)
-    if "wall" in techniques and isinstance(surface, CllSurface):
-        raise VleoInputError("variance_reduction 'wall' needs the Maxwell wall (its conditional mean is not "
-                             "implemented for CLL)")
+    if "wall" in techniques and not law_of(surface).conditional_mean:
+        raise VleoInputError(f"variance_reduction 'wall' needs the Maxwell wall (its conditional mean is not "
+                             f"implemented for {surface.model})")
     if first_hits and field is not None:
         raise VleoInputError("first_hits tallies no flow field: run with max_reflections=1 for the first hits' field")
     batches = int(batches)
@@ -580,17 +588,19 @@ def run_dsmc(mesh, atm: Atmosphere, surface: Surface | CllSurface | None, n_part
     trace_s, used_threads = _trace(work, inj, gas, wall, bvh, tallies, field_rec, profile_rec, threads, progress,
                                    hit1)
 
-    cll = surface if isinstance(surface, CllSurface) else None
+    # every law's coefficients are keys of the JSON (null where the run's law has no such coefficient)
+    coefficients = dict.fromkeys(("alpha_t", "g", "alpha_n", "sigma_t"))
+    coefficients |= {p.name: float(getattr(surface, p.name)) for p in law_of(surface).parameters}
     settings = RunSettings(
         n_particles=n_per_batch * batches, batches=batches, seed=int(seed), threads=int(used_threads),
-        alpha_t=float(surface.alpha_t) if cll is None else None, g=float(surface.g) if cll is None else None,
+        alpha_t=coefficients["alpha_t"], g=coefficients["g"],
         wall_temperature_K=float(surface.wall_temperature_K),
         aoa_deg=float(aoa_deg), sideslip_deg=float(sideslip_deg), species=list(atm.species),
         reflection_cap=int(max_reflections), convex_shortcut=convex, n_triangles=len(tm.faces),
         injection={"faces": inject_faces, "box_lo_m": box.lo.tolist(), "box_hi_m": box.hi.tolist(),
                    "molecules_per_s": float(flux.sum()), "groups": len(inj.grp_species)},
-        wall_model=surface.model, alpha_n=None if cll is None else float(cll.alpha_n),
-        sigma_t=None if cll is None else float(cll.sigma_t), variance_reduction=vr_facts)
+        wall_model=surface.model, alpha_n=coefficients["alpha_n"], sigma_t=coefficients["sigma_t"],
+        variance_reduction=vr_facts)
     res = _reduce(tm, atm, bvh, frame, a_ref_m2, tallies, field_rec, profile_rec, prof_edges, settings, t_start,
                   trace_s, face_groups)
     if first_hits:

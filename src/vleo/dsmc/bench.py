@@ -19,10 +19,10 @@ from vleo.dsmc.bvh import build_bvh, cast_rays
 from vleo.dsmc.claim import claim_next, new_counter
 from vleo.dsmc.injection import InjectionBox, allocate, face_fluxes, inject_particle
 from vleo.dsmc.records import Injection
-from vleo.dsmc.rng import stream_key
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.frames import flow_direction
-from vleo.physics.surface import Surface
+from vleo.rng import stream_key
+from vleo.walls import Surface
 
 
 def reference_cylinder(radius: float = 0.05, length: float = 0.5, sections: int = 128) -> trimesh.Trimesh:

@@ -15,8 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from vleo.dsmc.rng import next_uniform
 from vleo.physics.erf import erf  # scipy.special.erf's bits without importing scipy (~0.3 s per job)
+from vleo.rng import next_uniform
 
 # Faces of the box: (axis, side). side = 0 is the min face (inward normal +axis), 1 the max face.
 FACES = ((0, 0), (0, 1), (1, 0), (1, 1), (2, 0), (2, 1))

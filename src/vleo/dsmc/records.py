@@ -31,11 +31,10 @@ Injection = namedtuple("Injection", ["grp_species", "grp_face", "grp_offset", "g
 # per species: molecular mass (kg) and most probable thermal speed sqrt(2kT/m) of the free stream (m/s)
 Gas = namedtuple("Gas", ["masses", "thermal_speeds"])
 
-# the wall: model (WALL_MAXWELL: PICLas Maxwell wall with energy accommodation alpha_t and diffuse fraction
-# g; WALL_CLL: Cercignani-Lampis-Lord with alpha_n, sigma_t; the other model's pair is unused), per-species
-# wall thermal speed (m/s)
-Wall = namedtuple("Wall", ["model", "alpha_t", "g", "alpha_n", "sigma_t", "thermal_speeds"])
-WALL_MAXWELL, WALL_CLL = 0, 1
+# the wall: the law's kernel id (vleo.walls.law.WallLaw.kernel_id, what vleo.walls.kernel.reemit branches on), its
+# kernel parameters (a float64 array of vleo.walls.law.N_KERNEL_PARAMS: WallLaw.kernel_params), per-species wall
+# thermal speed (m/s)
+Wall = namedtuple("Wall", ["model", "params", "thermal_speeds"])
 
 # BVH in flat arrays (see bvh.Bvh): the traversal's 4-wide rows (four children's boxes as float32 planes, then
 # their codes: `bvh.pack_wide_rows`) and the same memory as int64, packed triangles, outward normals, the mesh

@@ -8,7 +8,7 @@ a slot changes only the time.
 
 `trace_chunk(p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, first, parts)` takes its inputs as the
 records of `records.py`: what to trace (Work), the free-stream source (Injection), the species (Gas),
-the wall model (Wall: Maxwell or CLL), the mesh (BvhArrays), and the three tallies it adds into (Tallies: forces,
+the wall law (Wall: its kernel id and parameters, vleo.walls), the mesh (BvhArrays), and the three tallies it adds into (Tallies: forces,
 moments, heat, statistics, per-triangle; FieldTally: flow-field grid; ProfileTally: drag along the body), and
 the particles' first flights (FirstFlights: `first_flights` injects the call's particles and casts their first rays
 in the order of their entry points, on large meshes; NO_FIRST_FLIGHTS: the loop does both itself); `parts` is
@@ -19,11 +19,9 @@ from numba import get_num_threads, njit, prange
 
 from vleo.dsmc.bvh import cast_rays, closest_hit
 from vleo.dsmc.claim import claim_next, new_counter
-from vleo.dsmc.cll import reflect_cll
 from vleo.dsmc.injection import flux_normal_drift, flux_normal_weights, inject_in_cell_w
-from vleo.dsmc.records import WALL_CLL
-from vleo.dsmc.rng import stream_key
-from vleo.dsmc.wall import expected_reflection, reflect
+from vleo.rng import stream_key
+from vleo.walls.kernel import expected_reemission, reemit
 
 # columns of the per-batch integer statistics
 ST_HIT_PARTICLES, ST_MULTI, ST_HITS, ST_CAP, ST_LEAK, ST_EXITED, ST_MAX_HITS, ST_RAYS = range(8)
@@ -490,18 +488,13 @@ def trace_slot(s, p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, fi
                             cnt1[1] += 1
                         break
                     hx, hy, hz = px + t * dx, py + t * dy, pz + t * dz
-                    if wall.model == WALL_CLL:
-                        rx, ry, rz, state = reflect_cll(vx, vy, vz, nx, ny, nz, wall.alpha_n, wall.sigma_t, cw,
-                                                        state)
-                    else:
-                        rx, ry, rz, state = reflect(vx, vy, vz, nx, ny, nz, wall.g, wall.alpha_t, cw, state)
+                    rx, ry, rz, state = reemit(wall.model, wall.params, vx, vy, vz, nx, ny, nz, cw, state)
                     r2s = rx * rx + ry * ry + rz * rz
                     ratio = r2s / v2s
                     q_lo = min(q_lo, ratio)
                     q_hi = max(q_hi, ratio)
                     if work.rb_wall:  # tally the expected re-emission; the particle flies on with r
-                        ex, ey, ez, e2 = expected_reflection(vx, vy, vz, v2s, nx, ny, nz, wall.g, wall.alpha_t,
-                                                             cw)
+                        ex, ey, ez, e2 = expected_reemission(wall.model, wall.params, vx, vy, vz, v2s, nx, ny, nz, cw)
                         jx, jy, jz, e = wall_impulse(wgt, m, vx, vy, vz, v2s, ex, ey, ez, e2)
                     else:
                         jx, jy, jz, e = wall_impulse(wgt, m, vx, vy, vz, v2s, rx, ry, rz, r2s)

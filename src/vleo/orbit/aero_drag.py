@@ -5,7 +5,7 @@ Zero attitude only (the study's aligned bodies). The drag of a closed mesh is a 
 
     drag = sum_k n_k * sum_j A_j lit_j [p_k(gamma_j) gamma_j + tau_k(gamma_j) (1 - gamma_j^2)]
 
-with p_k, tau_k the per-unit-density wall tables of `vleo.aero.kernel.wall_table` (force per area
+with p_k, tau_k the per-unit-density wall tables of `vleo.walls.maxwell_table.wall_table` (force per area
 -p n + tau (u + gamma n), docs/aero.md Eq. 1), gamma_j = -u.n_j and lit_j the first-hit lit fraction of a
 front panel (1 on convex bodies). Each species' share C_k = drag_k / (n_k m_k V^2 / 2) depends on the free
 stream only through (T, V). Tabulating a wall table per decay node (~0.2-0.8 s each, hundreds of nodes per
@@ -70,7 +70,7 @@ def species_nodes(species: str, surface) -> list:
     cached for the process."""
     key = (species, float(surface.alpha_t), float(surface.g), float(surface.wall_temperature_K))
     if key not in _NODES:
-        from vleo.aero.kernel import wall_table
+        from vleo.walls.maxwell_table import wall_table
 
         t_nodes, v_nodes = node_grid()
         out = []
@@ -97,7 +97,7 @@ class AeroPanel:
     the box; cda_m2_exact(atm): `vleo.aero.panel_loads(...).drag_N / q` directly."""
 
     mesh: object
-    surface: object  # vleo.physics.surface.Surface
+    surface: object  # vleo.walls.Surface
     shading_samples: int = 1
     varies: bool = field(default=True, init=False)
 
@@ -159,7 +159,7 @@ class AeroPanel:
     def _drag(self, table) -> float:
         """sum_j A_j lit_j [p gamma + tau (1 - gamma^2)] of one wall table: drag in N (per unit number density
         for the single-species node tables)."""
-        from vleo.aero.kernel import interpolate, lagrange_stencil
+        from vleo.walls.maxwell_table import interpolate, lagrange_stencil
 
         n = len(table.gamma)
         if self._stencil is None or self._stencil[0] != n:  # one stencil for all of a body's node tables
@@ -181,7 +181,7 @@ class AeroPanel:
         return vals
 
     def cda_m2_exact(self, atm: Atmosphere) -> float:
-        from vleo.aero.kernel import wall_table
+        from vleo.walls.maxwell_table import wall_table
 
         return self._drag(wall_table(atm, self.surface)) / atm.dynamic_pressure_Pa
 

@@ -70,7 +70,7 @@ class SentmanMesh:
     vleo.physics.sentman.mesh_forces (exact for convex bodies; stand-in until `vleo.aero`)."""
 
     mesh: object
-    surface: object  # vleo.physics.surface.Surface
+    surface: object  # vleo.walls.Surface
     model: str = "maxwell"
     aoa_deg: float = 0.0
     varies: bool = field(default=True, init=False)

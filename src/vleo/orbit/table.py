@@ -50,7 +50,7 @@ def load_body(path, alpha_t=None, g=None, panel_mesh=None, sentman_model: str = 
     to the DSMC C_D A at `reference_atm` (default: the paper's 350 km free stream; the workflow passes the
     study's results/atmosphere.json), so non-convex bodies keep their multiple reflections. Mesh: the panel
     model at alpha_t, g (both required). meta = {body, alpha_t, g, source, panel, scale}."""
-    from vleo.physics.surface import Surface
+    from vleo.walls import Surface
 
     if panel not in PANELS:
         raise VleoInputError(f"unknown panel model {panel!r} (use one of {', '.join(PANELS)})")

@@ -8,7 +8,7 @@ from scipy.special import erf
 from vleo.errors import VleoInputError
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.frames import flow_direction, lift_direction
-from vleo.physics.surface import Surface, momentum_accommodation
+from vleo.physics.surface import momentum_accommodation
 
 
 def sentman_coefficient_vector(n_in, u, s, sigma, sigma_p, tw_over_ti):
@@ -37,7 +37,7 @@ def sentman_coefficient_vector(n_in, u, s, sigma, sigma_p, tw_over_ti):
     return tangential[..., None] * u_t + normal[..., None] * n_in
 
 
-def panel_forces(normals_out, areas, atm: Atmosphere, surface: Surface, aoa_deg: float = 0.0,
+def panel_forces(normals_out, areas, atm: Atmosphere, surface, aoa_deg: float = 0.0,
                  model: str = "appendix_b") -> np.ndarray:
     """Force vector (N) on each panel of a convex body, summed over the species of `atm`.
 
@@ -68,7 +68,7 @@ def panel_forces(normals_out, areas, atm: Atmosphere, surface: Surface, aoa_deg:
     return total
 
 
-def mesh_forces(mesh, atm: Atmosphere, surface: Surface, aoa_deg: float = 0.0,
+def mesh_forces(mesh, atm: Atmosphere, surface, aoa_deg: float = 0.0,
                 model: str = "appendix_b") -> dict:
     """Drag and lift (N) of a convex triangle mesh (trimesh.Trimesh or (vertices, faces))."""
     if isinstance(mesh, tuple):

@@ -12,8 +12,8 @@ import numpy as np
 import pandas as pd
 
 from vleo.physics.atmosphere import Atmosphere
-from vleo.physics.surface import Surface
 from vleo.study.grid import parse_body
+from vleo.walls import Surface
 
 # Convexity of a mesh read from STL: its convex hull holds no more than this fraction of volume beyond the
 # body's own. vleo.dsmc.mesh.is_convex (the DSMC's and vleo.aero's test: every edge convex to 1e-9 x size) is
@@ -57,7 +57,7 @@ def aero_vs_dsmc_table(cases, atm: Atmosphere, wall_temperature_K: float) -> pd.
             am = AeroMesh.from_mesh(load_mesh(mesh) if isinstance(mesh, str) else mesh)
             meshes[body_id] = (am, is_convex_stl(am.mesh))
         am, convex = meshes[body_id]
-        pan = panel_loads(am, atm, surface, aoa, model="piclas", a_ref_m2=a_ref, table=tables[key])
+        pan = panel_loads(am, atm, surface, aoa, model="maxwell", a_ref_m2=a_ref, table=tables[key])
         sen = panel_loads(am, atm, surface, aoa, model="appendix_b", a_ref_m2=a_ref)
         d, e = float(res["drag_N"]), float(res["drag_stderr_N"])
         rows.append({

@@ -82,7 +82,7 @@ def panel(mesh, atm, surface, aoa_deg: float = 0.0):
     """The exact first-hit panel model of the DSMC's own wall (PICLas Maxwell), shading always on."""
     from vleo.aero import panel_loads
 
-    return panel_loads(mesh, atm, surface, aoa_deg=aoa_deg, model="piclas", shading="on")
+    return panel_loads(mesh, atm, surface, aoa_deg=aoa_deg, model="maxwell", shading="on")
 
 
 def _with_vr(kw: dict, vr: tuple) -> dict:
@@ -316,7 +316,7 @@ def margin_table(df, meshes: dict, atm, wall_temperature_K: float, margin_aoa_de
     surface, beside the drag cost of the appendages (DSMC at aoa 0: drag - bare-body drag, with error bar)."""
     import pandas as pd
 
-    from vleo.physics.surface import Surface
+    from vleo.walls import Surface
 
     rows = []
     for r in df[df["aoa_deg"] == 0.0].itertuples(index=False):

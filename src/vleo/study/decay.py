@@ -39,7 +39,7 @@ def write_panels(cases, meshes, path, wall_temperature_K: float = 300.0) -> int:
     from vleo.io import atomic_path
     from vleo.orbit.aero_drag import AeroPanel
     from vleo.orbit.table import _load_mesh
-    from vleo.physics.surface import Surface
+    from vleo.walls import Surface
 
     arrays = {"keys": np.array([panel_key(*c) for c in cases]), "wall_temperature_K": np.array(wall_temperature_K)}
     for i, ((_body, alpha_t, g), stl) in enumerate(zip(cases, meshes, strict=True)):
@@ -77,7 +77,7 @@ def decay_models(rows, atm, panel: str = "aero", panels: dict | None = None) -> 
         if panels is not None and panel == "aero" and key in panels:
             from vleo.errors import VleoInputError
             from vleo.orbit.aero_drag import AeroPanel, dsmc_scaled_aero
-            from vleo.physics.surface import Surface
+            from vleo.walls import Surface
 
             const, meta = load_body(res_json, alpha_t, g)  # the DSMC C_D A (and the checks of its surface)
             state, t_w = panels[key]

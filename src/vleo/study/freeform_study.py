@@ -115,7 +115,7 @@ def optimise_to_json(spec_cfg: dict, atmosphere_json, surface: float, wall_tempe
     from vleo.design.freeform import FreeformSpec, optimise_freeform
     from vleo.io import read_json, write_json
     from vleo.physics.atmosphere import Atmosphere
-    from vleo.physics.surface import Surface
+    from vleo.walls import Surface
 
     spec = FreeformSpec.from_config(spec_cfg)
     atm = Atmosphere.from_table(read_json(atmosphere_json))

@@ -14,8 +14,8 @@ import pandas as pd
 from vleo.aero import AeroMesh, panel_loads, wall_table
 from vleo.aero.stability import fit_dsmc_slope, roll_sweep, stability, transfer_moment
 from vleo.physics.lifetime import ballistic_coefficient, lifetime_days
-from vleo.physics.surface import Surface
 from vleo.study.grid import fmt_surface, parse_body, study_cases
+from vleo.walls import Surface
 
 KIND_ORDER = {"reference": 0, "optimised": 1, "ring": 2}
 

@@ -1,4 +1,4 @@
-"""The PICLas Maxwell wall (vleo.dsmc.wall) integrated exactly over a drifting Maxwellian, per flat panel.
+"""The PICLas Maxwell wall (vleo.walls.maxwell_kernel) integrated exactly over a drifting Maxwellian, per flat panel.
 
 Per unit area and species (n_inf, m, thermal speed c, drift V u, outward normal n, gamma = -u.n):
     F/A = n_inf m [-(2 - g) M2 n + g M1 U_t - g (2/3) K n]           # force per area, docs/aero.md Eq. (1)
@@ -19,10 +19,10 @@ import numpy as np
 from numpy.polynomial.legendre import leggauss
 from scipy.special import i0e
 
-from vleo.aero.flux import half_range_moments, reemission_speed
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.constants import K_B
-from vleo.physics.surface import Surface
+from vleo.walls import Surface
+from vleo.walls.maxwell_flux import half_range_moments, reemission_speed
 
 # Quadrature orders and the Gaussian half-width of the radial range, from the convergence study in
 # docs/aero.md (error vs a rule with twice the orders < 3e-13 of max Ktilde for H, O, Ar; s = 1.8 ... 11.6).

@@ -10,7 +10,7 @@ import math
 import numpy as np
 from numba import njit
 
-from vleo.dsmc.rng import next_uniform
+from vleo.rng import next_uniform
 
 
 @njit(cache=True, inline="always")
@@ -71,7 +71,7 @@ def _erfcx(r):
 def mean_diffuse_speed(v2, alpha_t, c_wall):
     """E|v_out| of a diffuse hit: E_G sqrt((1 - alpha_T) v^2 + alpha_T c_w^2 G), G ~ Gamma(2, 1) (the wall
     sample's |w|^2 / c_w^2), in closed form sqrt(b) H(lam), b = alpha_T c_w^2, lam = (1 - alpha_T) v^2 / b,
-    H(lam) = 3/2 sqrt(lam) + (3/2 - lam) sqrt(pi)/2 erfcx(sqrt(lam))  # one home: vleo.aero.flux.gamma2_sqrt_mean"""
+    H(lam) = 3/2 sqrt(lam) + (3/2 - lam) sqrt(pi)/2 erfcx(sqrt(lam))  # one home: vleo.walls.maxwell_flux.gamma2_sqrt_mean"""
     if alpha_t == 0.0:
         return np.sqrt(v2)
     b = alpha_t * c_wall * c_wall

@@ -28,8 +28,8 @@ modelled). The (r, theta) pairs are drawn by Marsaglia's polar method (same law,
 import numpy as np
 from numba import njit
 
-from vleo.dsmc.rng import next_uniform
-from vleo.dsmc.wall import tangent_basis
+from vleo.rng import next_uniform
+from vleo.walls.maxwell_kernel import tangent_basis
 
 
 @njit(cache=True, inline="always")
@@ -49,7 +49,7 @@ def _unit_disk(state):
             return p, q, s, state
 
 
-# inline="always": inlined into the tracing kernel, not called per hit, as wall.reflect is
+# inline="always": inlined into the tracing kernel, not called per hit, as maxwell_kernel.reflect is
 @njit(cache=True, inline="always")
 def reflect_cll(vx, vy, vz, nx, ny, nz, alpha_n, sigma_t, c_wall, state):
     """Velocity after one CLL wall hit (n: outward unit normal, v.n < 0 on arrival) and the counter.
