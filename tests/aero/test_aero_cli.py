@@ -39,7 +39,7 @@ def test_cli_writes_database(meshes, tmp_path, capsys):
     for key in ("model", "alpha_t", "g", "wall_temperature_K", "atmosphere", "reference_point_m", "a_ref_m2",
                 "l_ref_m", "convex", "vleo_version", "warnings"):
         assert key in meta, key
-    assert meta["model"] == "piclas" and meta["reference_point_m"] == [0.25, 0.0, 0.0] and meta["convex"]
+    assert meta["model"] == "maxwell" and meta["reference_point_m"] == [0.25, 0.0, 0.0] and meta["convex"]
     assert meta["warnings"] == [] and "warning" not in capsys.readouterr().err
     assert out.with_suffix(".png").stat().st_size > 1000
     # the cone is axisymmetric: C_pitch(aoa) = -C_pitch(-aoa) at zero sideslip
