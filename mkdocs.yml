@@ -75,4 +75,5 @@ nav:
       - speed.md
       - benchmarks.md
       - Benchmark scripts: benchmark_scripts.md
+  - Contributing: contributing.md
   - Changelog: changelog.md

@@ -55,7 +55,7 @@ def test_links_are_pointed_at_pages_and_broken_ones_left_for_strict_mode():
     assert rewrite("[s](docs/speed.md#where)", "index.md") == "[s](speed.md#where)"
     assert rewrite("![f](docs/img/lifetime_change.png)", "index.md") == "![f](img/lifetime_change.png)"
     assert rewrite("[keys](../config/README.md)", "dsmc.md") == "[keys](config.md)"
-    assert rewrite("[the kernel](../src/vleo/dsmc/wall.py)", "dsmc.md") == "the kernel (`src/vleo/dsmc/wall.py`)"
+    assert rewrite("[the kernel](../src/vleo/walls/maxwell_kernel.py)", "dsmc.md") == "the kernel (`src/vleo/walls/maxwell_kernel.py`)"
     assert rewrite("[`src/vleo/io.py`](../src/vleo/io.py)", "dsmc.md") == "`src/vleo/io.py`"
     for broken in ("[x](no_such_page.md)", "[x](../no_such_file.py)", "[x](../../outside.md)"):
         assert rewrite(broken, "dsmc.md") == broken

@@ -39,7 +39,7 @@ def test_cli_writes_database(meshes, tmp_path, capsys):
     for key in ("model", "alpha_t", "g", "wall_temperature_K", "atmosphere", "reference_point_m", "a_ref_m2",
                 "l_ref_m", "convex", "vleo_version", "warnings"):
         assert key in meta, key
-    assert meta["model"] == "piclas" and meta["reference_point_m"] == [0.25, 0.0, 0.0] and meta["convex"]
+    assert meta["model"] == "maxwell" and meta["reference_point_m"] == [0.25, 0.0, 0.0] and meta["convex"]
     assert meta["warnings"] == [] and "warning" not in capsys.readouterr().err
     assert out.with_suffix(".png").stat().st_size > 1000
     # the cone is axisymmetric: C_pitch(aoa) = -C_pitch(-aoa) at zero sideslip
@@ -50,7 +50,7 @@ def test_cli_writes_database(meshes, tmp_path, capsys):
 def test_cg_outside_the_body_is_a_warning(meshes, tmp_path, capsys):
     out = tmp_path / "db.csv"
     assert main(["aero", str(meshes / "cone.stl"), "--alpha-t", "1", "--g", "1", "--cg", "2,0,0", "--model",
-                 "maxwell", "--out", str(out)]) == 0
+                 "sentman", "--out", str(out)]) == 0
     assert "outside the mesh bounding box" in capsys.readouterr().err
     assert "outside" in json.loads(out.with_suffix(".json").read_text())["warnings"][0]
 
