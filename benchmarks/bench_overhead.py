@@ -56,7 +56,8 @@ def adapter_imports(repeat: int) -> list[dict]:
 DSMC = """
 t0 = _cpu()
 import numpy as np
-from vleo.dsmc import {loader}, run_dsmc
+from vleo.dsmc import run_dsmc
+from vleo.geometry.mesh_io import {loader}
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.surface import Surface
 t1 = _cpu()
@@ -64,7 +65,7 @@ t2 = _cpu()
 mesh = {loader}({stl!r})
 atm, surf = Atmosphere.paper_350km(), Surface(0.95, 0.95, 300.0)
 t3 = _cpu()
-from vleo.dsmc.mesh import is_convex
+from vleo.geometry.convexity import is_convex
 is_convex(mesh)  # run_dsmc's convexity test, timed apart: for a ClosedMesh its qhull import is here
 t3b = _cpu()
 run_dsmc(mesh, atm, surf, 2000, seed=1, threads=1, batches=2)

@@ -1,5 +1,5 @@
-"""Every mesh of a study run read both ways: the DSMC's trimesh-free reader (vleo.dsmc.closed_mesh) against
-trimesh's (vleo.dsmc.mesh.load_mesh). Exits 1 on the first array or fact that is not identical.
+"""Every mesh of a study run read both ways: the DSMC's trimesh-free reader (vleo.geometry.mesh_io.read_dsmc_mesh) against
+trimesh's (vleo.geometry.mesh_io.load_mesh). Exits 1 on the first array or fact that is not identical.
 
     PYTHONPATH=src python benchmarks/mesh_equality.py [DIR or STL ...]   (default: results/meshes)
 
@@ -22,8 +22,9 @@ FACTS = ("is_watertight", "is_winding_consistent", "euler_number", "is_volume")
 
 
 def compare(path: Path) -> list[str]:
-    from vleo.dsmc.closed_mesh import ClosedMesh, read_dsmc_mesh
-    from vleo.dsmc.mesh import CONVEX_TOL, is_convex, load_mesh
+    from vleo.geometry.closed_mesh import ClosedMesh
+    from vleo.geometry.convexity import CONVEX_TOL, is_convex
+    from vleo.geometry.mesh_io import load_mesh, read_dsmc_mesh
 
     old, new = load_mesh(path), read_dsmc_mesh(path)
     bad = [] if isinstance(new, ClosedMesh) else ["not read by the trimesh-free reader"]
@@ -43,7 +44,7 @@ def compare(path: Path) -> list[str]:
     for name in ("vertices", "faces", "face_normals", "area_faces"):
         if not np.array_equal(np.asarray(getattr(old, name)), np.asarray(getattr(back, name))):
             bad.append(f"to_trimesh().{name} differs")
-    from vleo.dsmc.mesh import convex_hull_volume
+    from vleo.geometry.convexity import convex_hull_volume
 
     hull_old, hull_new = float(old.convex_hull.volume), convex_hull_volume(new)
     print(f"{path.name:40s} {len(new.faces):7d} faces  convex {conv_new!s:5s}  hull excess "

@@ -16,8 +16,9 @@ from vleo.design.freeform import (
     optimise_freeform,
 )
 from vleo.design.freeform_geometry import normal_set, polytope, polytope_mesh, symmetry_groups
-from vleo.dsmc.mesh import check_closed, is_convex
 from vleo.errors import VleoInputError
+from vleo.geometry.convexity import is_convex
+from vleo.geometry.mesh_checks import check_closed
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.surface import Surface
 

@@ -1,5 +1,5 @@
-"""The DSMC's trimesh-free STL reader (vleo.dsmc.closed_mesh) gives bit for bit the mesh the trimesh route
-(vleo.dsmc.mesh.load_mesh) gives, on every kind of body of the study, so the DSMC's numbers cannot change;
+"""The DSMC's trimesh-free STL reader (vleo.geometry.mesh_io.read_dsmc_mesh) gives bit for bit the mesh the trimesh route
+(vleo.geometry.mesh_io.load_mesh) gives, on every kind of body of the study, so the DSMC's numbers cannot change;
 bad files fail as clearly as before. (benchmarks/mesh_equality.py runs the same comparison on every mesh
 of a study run.)"""
 
@@ -12,10 +12,11 @@ import pytest
 import trimesh
 
 from vleo.design.profile_io import synthetic_profile
-from vleo.dsmc.closed_mesh import ClosedMesh, merge_vertices, read_dsmc_mesh
-from vleo.dsmc.mesh import CONVEX_TOL, is_convex, load_mesh
 from vleo.errors import VleoInputError
 from vleo.geometry.bodies import MeshResolution, body_from_profile, reference_cylinder
+from vleo.geometry.closed_mesh import ClosedMesh, merge_vertices
+from vleo.geometry.convexity import CONVEX_TOL, is_convex
+from vleo.geometry.mesh_io import load_mesh, read_dsmc_mesh
 
 ARRAYS = ("vertices", "faces", "face_normals", "area_faces", "triangles_center", "bounds", "centroid",
           "center_mass")
@@ -148,7 +149,7 @@ def test_bad_files_fail_with_the_same_message(stls, tmp_path):
 
 
 def test_reading_an_stl_for_the_dsmc_imports_no_trimesh_nor_scipy_spatial(stls):
-    code = (f"import sys\nfrom vleo.dsmc import read_dsmc_mesh\nm = read_dsmc_mesh({str(stls['opt-a-t25'])!r})\n"
+    code = (f"import sys\nfrom vleo.geometry.mesh_io import read_dsmc_mesh\nm = read_dsmc_mesh({str(stls['opt-a-t25'])!r})\n"
             "print(type(m).__name__, 'trimesh' in sys.modules, 'scipy.spatial' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert out.returncode == 0, out.stderr[-2000:]

@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 import trimesh
 
-from vleo.dsmc import check_closed, run_dsmc
+from vleo.dsmc import run_dsmc
 from vleo.errors import VleoInputError
+from vleo.geometry.mesh_checks import check_closed
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.surface import Surface
 

@@ -2,9 +2,9 @@
 fine ring that trimesh's own is_convex calls convex must keep its multiple reflections."""
 
 from vleo.dsmc import run_dsmc
-from vleo.dsmc.mesh import is_convex
 from vleo.geometry.bodies import MeshResolution
 from vleo.geometry.build import reference_body, ring_body
+from vleo.geometry.convexity import is_convex
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.surface import Surface
 

@@ -5,9 +5,10 @@ import numpy as np
 import pytest
 import trimesh
 
-from vleo.dsmc import FieldSpec, run_dsmc, write_field_outputs
+from vleo.dsmc import FieldSpec, run_dsmc
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.surface import Surface
+from vleo.plots.field import write_field_outputs
 
 
 @pytest.fixture(scope="module")

@@ -8,9 +8,10 @@ import trimesh
 from numba import njit
 from scipy.integrate import quad
 
-from vleo.dsmc import projected_area, run_dsmc
+from vleo.dsmc import run_dsmc
 from vleo.dsmc.injection import allocate, sample_flux_normal
 from vleo.dsmc.rng import stream_key
+from vleo.geometry.flow_facts import projected_area
 from vleo.physics.analytic import sphere_cd_diffuse
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.surface import Surface

@@ -4,7 +4,8 @@ against Sentman's exact panel integral over the same faceted mesh."""
 import pytest
 import trimesh
 
-from vleo.dsmc import projected_area, run_dsmc
+from vleo.dsmc import run_dsmc
+from vleo.geometry.flow_facts import projected_area
 from vleo.physics.analytic import sphere_cd_diffuse, sphere_cd_specular
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.sentman import mesh_forces

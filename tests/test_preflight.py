@@ -356,16 +356,16 @@ def test_slice_areas_are_the_piecewise_quadratics_evaluated_everywhere():
 
 
 def test_mesh_that_would_not_fit_is_refused(stl, tmp_path, capsys, monkeypatch, no_work):
-    from vleo.dsmc import mesh as dmesh
+    from vleo.dsmc import memory
 
-    monkeypatch.setattr(dmesh, "available_memory_bytes", lambda: 100 * 2**20)
+    monkeypatch.setattr(memory, "available_memory_bytes", lambda: 100 * 2**20)
     assert main(["dsmc", str(stl)] + DSMC + ["--out", str(tmp_path / "r.json")]) == 2
     err = capsys.readouterr().err
     assert "GiB per million triangles" in err and "available" in err
     from vleo.errors import VleoInputError
 
     with pytest.raises(VleoInputError, match="1000000000 triangles"):
-        dmesh.check_memory(10**9, available=64 * 2**30)
+        memory.check_memory(10**9, available=64 * 2**30)
 
 
 def test_stale_lock_of_a_dead_owner_is_reclaimed(tmp_path, monkeypatch):

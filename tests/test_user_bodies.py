@@ -15,11 +15,12 @@ import trimesh
 import yaml
 from snakemake.utils import validate
 
-from vleo.dsmc import load_mesh, run_dsmc
+from vleo.dsmc import run_dsmc
 from vleo.errors import VleoInputError
 from vleo.geometry.bodies import MeshResolution
 from vleo.geometry.build import reference_body
 from vleo.geometry.examples import cubesat_3u
+from vleo.geometry.mesh_io import load_mesh
 from vleo.geometry.meshinfo import write_body
 from vleo.geometry.user_mesh import AXIS_TURNS, fine_mesh_warning, normalise, parse_custom_bodies, preflight, user_body
 from vleo.physics.atmosphere import Atmosphere

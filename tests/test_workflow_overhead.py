@@ -41,7 +41,7 @@ def test_light_adapters_import_only_what_they_use(script, absent):
 @pytest.mark.parametrize("script", ["dsmc_case.py", "dsmc_cll.py", "app_dsmc.py", "app_species.py",
                                     "dsmc_field.py", "app_field.py"])
 def test_dsmc_adapters_reach_the_dsmc_without_trimesh(script):
-    """The DSMC reads the workflow's binary STLs itself (vleo.dsmc.closed_mesh), evaluates erf itself
+    """The DSMC reads the workflow's binary STLs itself (vleo.geometry.mesh_io.read_dsmc_mesh), evaluates erf itself
     (vleo.physics.erf) and takes the mesh's convexity from the mesh step's JSON: trimesh and what it pulls in,
     scipy's special functions and qhull, plotting and tables are loaded, if at all, after the DSMC has run.
     (numba itself imports the top-level `scipy` package to check its version: ~0.05 s.)"""

@@ -11,25 +11,13 @@ from __future__ import annotations
 import math
 import os
 import shutil
-import sys
 import tempfile
 from pathlib import Path
 
 from vleo.errors import VleoInputError
+from vleo.plausible import check_plausible, fmt  # noqa: F401 - the commands warn through pf.check_plausible
 
 # --- values ------------------------------------------------------------------------------------------
-
-def fmt(v) -> str:
-    """A value for a message: plain Python repr (never `np.float64(...)`)."""
-    if hasattr(v, "item") and not isinstance(v, (list, tuple, dict)):
-        try:
-            v = v.item()
-        except (TypeError, ValueError):
-            pass
-    if isinstance(v, float):
-        return f"{v:g}" if math.isfinite(v) else str(v)
-    return repr(v) if isinstance(v, str) else str(v)
-
 
 def number(option: str, value, lo=None, hi=None, *, lo_open=False, hi_open=False, unit="", none_ok=True):
     """Reject a non-finite or out-of-range option value (VleoInputError naming the option)."""
@@ -54,19 +42,6 @@ def number(option: str, value, lo=None, hi=None, *, lo_open=False, hi_open=False
         hi_s = "inf" if hi is None else fmt(hi)
         raise VleoInputError(f"{option} must be in {left}{lo_s}, {hi_s}{right}{u}, got {fmt(value)}")
     return value
-
-
-def warn(warnings: list, option: str, value, lo, hi, unit: str, why: str) -> None:
-    """Record and print a warning for a legal but implausible value (outside [lo, hi])."""
-    msg = (f"{option} = {fmt(value)}{' ' + unit if unit else ''} is outside the plausible range "
-           f"[{fmt(lo)}, {fmt(hi)}]{' ' + unit if unit else ''}: {why}")
-    warnings.append(msg)
-    print(f"warning: {msg}", file=sys.stderr)
-
-
-def check_plausible(warnings: list, option: str, value, lo, hi, unit: str = "", why: str = "") -> None:
-    if value is not None and not lo <= float(value) <= hi:
-        warn(warnings, option, value, lo, hi, unit, why)
 
 
 # --- input files -------------------------------------------------------------------------------------

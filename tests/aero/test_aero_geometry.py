@@ -6,8 +6,8 @@ import trimesh
 from bodies import cone, cup
 
 from vleo.aero import centre_of_pressure_x, database, panel_loads
-from vleo.dsmc.mesh import projected_area
 from vleo.geometry.build import reference_body, ring_body
+from vleo.geometry.flow_facts import projected_area
 from vleo.physics.analytic import sphere_cd_diffuse, sphere_cd_specular
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.frames import flow_direction
@@ -116,7 +116,7 @@ def test_concave_lit_area_is_the_silhouette(make, aoa):
 def test_convexity_flag():
     """Convex: sphere, cone, reference cylinder; not convex: a finely faceted annulus (genus 1, locally
     almost flat: trimesh's own is_convex misjudges such meshes) and the cup."""
-    from vleo.dsmc.mesh import is_convex
+    from vleo.geometry.convexity import is_convex
 
     assert is_convex(SPHERE) and is_convex(cone()) and is_convex(reference_body()[0])
     assert not is_convex(trimesh.creation.annulus(0.09, 0.1, 0.3, sections=2048))

@@ -33,11 +33,11 @@ def test_table_columns_and_differences():
 
 def test_convexity_survives_float32_stl_vertices(tmp_path):
     """A convex design written to STL (float32 vertices) stays convex for the comparison table (the strict
-    1e-9 test of vleo.dsmc.mesh sees the rounding); the ring stays concave."""
+    1e-9 test of vleo.geometry.convexity sees the rounding); the ring stays concave."""
     from vleo.design.optimise import optimise_profile
-    from vleo.dsmc.mesh import load_mesh
     from vleo.geometry.bodies import MeshResolution
     from vleo.geometry.build import profile_body, ring_body
+    from vleo.geometry.mesh_io import load_mesh
     from vleo.study.aero_compare import is_convex_stl
 
     r = optimise_profile("a", 0, 0.95, n_sections=20)

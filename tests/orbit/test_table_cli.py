@@ -7,7 +7,8 @@ import pytest
 
 from vleo.cli import main
 from vleo.errors import VleoInputError
-from vleo.orbit import ConstantCdA, decay, decay_table, plot_decay
+from vleo.orbit import ConstantCdA, decay, decay_table
+from vleo.plots.orbit import plot_decay
 
 
 def test_decay_table_columns_and_reference():

@@ -6,7 +6,7 @@ import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow'
 # isort: split
 from pathlib import Path
 
-from vleo.dsmc import read_dsmc_mesh
+from vleo.geometry.mesh_io import read_dsmc_mesh
 from vleo.io import read_json, write_json
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.surface import Surface

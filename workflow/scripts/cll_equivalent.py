@@ -3,7 +3,7 @@
 import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
-from vleo.dsmc import load_mesh
+from vleo.geometry.mesh_io import load_mesh
 from vleo.io import read_json, write_json
 from vleo.physics.atmosphere import Atmosphere
 from vleo.study.adapter import setup

@@ -4,9 +4,10 @@ import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow'
 
 # isort: split
 from vleo.io import atomic_path
+from vleo.plots.orbit import plot_decay
 from vleo.study.adapter import setup
 from vleo.study.decay import (
-    altitude_figure,
+    altitude_curves,
     decay_markdown,
     decay_table,
     make_name,
@@ -24,5 +25,6 @@ with atomic_path(o.md) as tmp:
     tmp.write_text(decay_markdown(df))
 with atomic_path(o.ranking) as tmp:
     tmp.write_text(ranking_markdown(df))
-altitude_figure(df, results, o.png)
+curves, title = altitude_curves(df, results)
+plot_decay(curves, o.png, title)
 log.info("%d rows (%d scenarios) -> %s", len(df), len(p.scenarios), o.csv)

@@ -3,8 +3,9 @@
 import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
-from vleo.dsmc import read_dsmc_mesh, run_dsmc
+from vleo.dsmc import run_dsmc
 from vleo.dsmc.precision import run_dsmc_to_precision
+from vleo.geometry.mesh_io import read_dsmc_mesh
 from vleo.io import read_json, write_json
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.surface import Surface

@@ -3,11 +3,13 @@
 import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
-from vleo.dsmc import FieldSpec, read_dsmc_mesh, run_dsmc
+from vleo.dsmc import FieldSpec, run_dsmc
 from vleo.dsmc.field import mid_plane_outline
+from vleo.geometry.mesh_io import read_dsmc_mesh
 from vleo.io import read_json
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.surface import Surface
+from vleo.plots.field import write_field_png
 from vleo.study.adapter import rule_threads, setup
 
 log = setup(snakemake, numba=True)
@@ -28,6 +30,6 @@ field = res.field
 outline = mid_plane_outline(mesh, 0.5 * sum(field.z_range))
 title = f"{w.body}, alpha_T = {w.alpha}, g = {w.g}, aoa = {w.aoa} deg"
 field.write_vtk(out.vtk)
-field.write_png(out.density, "number_density", outline, title)
-field.write_png(out.velocity, "velocity", outline, title)
+write_field_png(field, out.density, "number_density", outline, title)
+write_field_png(field, out.velocity, "velocity", outline, title)
 log.info("%s: field %d x %d, Cd = %.4f +- %.4f", w.body, field.x.size, field.y.size, res.cd, res.cd_stderr)

@@ -3,7 +3,7 @@
 import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
-from vleo.dsmc import load_mesh
+from vleo.geometry.mesh_io import load_mesh
 from vleo.geometry.meshinfo import sidecar_path
 from vleo.io import read_json
 from vleo.plots.freeform import render_views

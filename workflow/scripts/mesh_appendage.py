@@ -3,9 +3,9 @@
 import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
-from vleo.dsmc import load_mesh
-from vleo.geometry.build import write_with_png
+from vleo.geometry.mesh_io import load_mesh
 from vleo.io import read_json
+from vleo.plots.bodies import write_with_png
 from vleo.study.adapter import setup
 from vleo.study.appendage_study import build_mesh
 

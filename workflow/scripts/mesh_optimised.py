@@ -7,10 +7,12 @@ import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow'
 # isort: split
 from vleo.design.optimise import optimise_profile
 from vleo.geometry.bodies import MeshResolution
-from vleo.geometry.build import profile_file_body, write_with_png
+from vleo.geometry.build import profile_file_body
 from vleo.io import read_json
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.surface import Surface
+from vleo.plots.bodies import write_with_png
+from vleo.plots.profile import plot_profile
 from vleo.study.adapter import setup
 
 log = setup(snakemake)
@@ -41,7 +43,8 @@ log.info(
     meta["converged"],
     meta["message"],
 )
-result.write(out.profile_csv, png=True)
+result.write(out.profile_csv)
+plot_profile(result, out.profile_png)
 
 mesh, info = profile_file_body(out.profile_csv, w.shape, MeshResolution(**p.mesh))
 info["objective"] = p.objective

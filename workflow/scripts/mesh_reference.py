@@ -4,7 +4,8 @@ import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow'
 
 # isort: split
 from vleo.geometry.bodies import MeshResolution
-from vleo.geometry.build import reference_body, write_with_png
+from vleo.geometry.build import reference_body
+from vleo.plots.bodies import write_with_png
 from vleo.study.adapter import setup
 
 log = setup(snakemake)

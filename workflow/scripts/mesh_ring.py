@@ -4,9 +4,10 @@ import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow'
 
 # isort: split
 from vleo.geometry.bodies import MeshResolution
-from vleo.geometry.build import ring_body, write_with_png
+from vleo.geometry.build import ring_body
 from vleo.io import read_json
 from vleo.physics.atmosphere import Atmosphere
+from vleo.plots.bodies import write_with_png
 from vleo.study.adapter import setup
 
 log = setup(snakemake)

@@ -3,8 +3,8 @@
 import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
-from vleo.geometry.build import write_with_png
 from vleo.geometry.user_mesh import spec_from_params, user_body
+from vleo.plots.bodies import write_with_png
 from vleo.study.adapter import setup
 
 log = setup(snakemake)

@@ -39,7 +39,10 @@ class AeroMesh:
 
     @classmethod
     def from_mesh(cls, mesh) -> AeroMesh:
-        from vleo.dsmc.mesh import as_trimesh, check_closed, is_convex, projected_area
+        from vleo.geometry.convexity import is_convex
+        from vleo.geometry.flow_facts import projected_area
+        from vleo.geometry.mesh_checks import check_closed
+        from vleo.geometry.mesh_io import as_trimesh
 
         if isinstance(mesh, AeroMesh):
             return mesh

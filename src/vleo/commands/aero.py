@@ -102,39 +102,6 @@ def add_parser(sub):
     p.set_defaults(func=run)
 
 
-def _plot(df, png_path, title):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    aoa, beta = np.unique(df["aoa_deg"]), np.unique(df["sideslip_deg"])
-    x_name, line_name = ("aoa_deg", "sideslip_deg") if len(aoa) >= len(beta) else ("sideslip_deg", "aoa_deg")
-    lines = np.unique(df[line_name])
-    if len(lines) > 7:
-        lines = lines[np.linspace(0, len(lines) - 1, 7).round().astype(int)]
-    # fixed margins: matplotlib's constrained layout costs ~0.2 s per figure (40 % of a database's CPU), and the
-    # study's panel-model step draws 78 of these
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
-    fig.subplots_adjust(left=0.07, right=0.985, bottom=0.13, top=0.88, wspace=0.25)
-    for v in lines:
-        d = df[df[line_name] == v].sort_values(x_name)
-        label = f"{'sideslip' if line_name == 'sideslip_deg' else 'aoa'} {v:g} deg"
-        axes[0].plot(d[x_name], d["cd"], marker=".", label=label)
-        axes[1].plot(d[x_name], d["c_pitch"], marker=".", label=label)
-    for ax, y in zip(axes, ("$C_D$", "$C_{pitch}$ ($M_z$ / q A_ref L_ref)")):
-        ax.set_xlabel("angle of attack / deg" if x_name == "aoa_deg" else "sideslip / deg")
-        ax.set_ylabel(y)
-        ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=8)
-    fig.suptitle(title)
-    from vleo.io import atomic_path
-
-    with atomic_path(png_path) as tmp:
-        fig.savefig(tmp, dpi=120, format="png")
-    plt.close(fig)
-
-
 def run(args) -> int:
     from vleo import __version__
     from vleo.io import atomic_path, write_json
@@ -170,7 +137,7 @@ def run(args) -> int:
     cg = parse_point(args.cg, "--cg") if args.cg is not None else None
     check_references(args)
     atm = free_stream(args)
-    from vleo.dsmc.mesh import load_mesh
+    from vleo.geometry.mesh_io import load_mesh
 
     am = AeroMesh.from_mesh(load_mesh(args.mesh))
     warnings = []
@@ -210,7 +177,9 @@ def run(args) -> int:
     meta["wall_s"] = time.perf_counter() - t0
     write_json(out.with_suffix(".json"), meta)
     if args.png:
-        _plot(df, out.with_suffix(".png"), f"{Path(args.mesh).name}: {args.model}, {wall_label(surface)}")
+        from vleo.plots.aero import plot_database
+
+        plot_database(df, out.with_suffix(".png"), f"{Path(args.mesh).name}: {args.model}, {wall_label(surface)}")
     print(f"{len(df)} attitudes, {len(am.areas)} panels, C_D {df['cd'].min():.4f} .. {df['cd'].max():.4f}, "
           f"max shaded fraction {meta['max_shaded_fraction']:.3f} -> {out}")
     return 0

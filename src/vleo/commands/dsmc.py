@@ -116,8 +116,11 @@ def check_options(args) -> None:
 
 
 def run(args) -> int:
-    from vleo.dsmc import load_mesh, run_dsmc, write_field_outputs
-    from vleo.dsmc.mesh import check_memory, check_size
+    from vleo.dsmc import run_dsmc
+    from vleo.dsmc.memory import check_memory
+    from vleo.geometry.mesh_checks import check_size
+    from vleo.geometry.mesh_io import load_mesh
+    from vleo.plots.field import write_field_outputs
 
     check_options(args)
     warnings: list[str] = []

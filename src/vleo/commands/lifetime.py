@@ -37,8 +37,8 @@ def add_parser(sub):
 
 def run(args) -> int:
     from vleo.orbit.decay import decay
-    from vleo.orbit.plot import plot_decay
     from vleo.orbit.table import load_body
+    from vleo.plots.orbit import plot_decay
 
     out = Path(args.out)
     ref_atm = None

@@ -8,10 +8,10 @@ from pathlib import Path
 
 from vleo import paper
 from vleo import preflight as pf
-from vleo.dsmc.mesh import check_size
 from vleo.errors import VleoInputError
 from vleo.geometry.bodies import MeshResolution
-from vleo.geometry.build import profile_file_body, reference_body, ring_body, write_with_png
+from vleo.geometry.build import profile_file_body, reference_body, ring_body
+from vleo.geometry.mesh_checks import check_size
 
 
 def add_parser(sub):
@@ -106,6 +106,8 @@ def run(args) -> int:
         if warnings:
             info["warnings"] = warnings
         staged_png = True if args.png is True else (outputs.path("--png") if args.png else None)
+        from vleo.plots.bodies import write_with_png  # matplotlib: only in a run, not at `vleo --help`
+
         info = write_with_png(mesh, info, outputs.path("--out"), staged_png, title, design)
     keys = ("body", "shape", "volume_m3", "length_m", "a_ref_m2", "area_m2", "n_faces", "watertight", "genus")
     print(json.dumps({k: info.get(k) for k in keys}))

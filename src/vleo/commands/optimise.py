@@ -93,7 +93,13 @@ def _run(args, outputs) -> int:
         outputs.discard()  # nothing lands
         return 3
     out = Path(args.out)
-    paths = {k: out.with_name(p.name) for k, p in res.write(outputs.path("--out"), png=not args.no_plot).items()}
+    written = res.write(outputs.path("--out"))
+    if not args.no_plot:
+        from vleo.plots.profile import plot_profile
+
+        written["png"] = written["csv"].with_suffix(".png")
+        plot_profile(res, written["png"])
+    paths = {k: out.with_name(p.name) for k, p in written.items()}
     print(f"shape {m['shape']}, tail {m['tail_pct']:g} %, alpha_T {m['alpha_t']:g}, g {m['g']:g}, "
           f"objective {m['objective']}: D = {m['D']:.6g} m ({-m['D_reduction_pct']:+.2f} % vs the reference "
           f"{m['D_reference']:.6g} m), body D = {m['D_body_m2']:.6g} m^2 ({-m['D_body_reduction_pct']:+.2f} %), "

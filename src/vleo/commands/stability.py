@@ -67,7 +67,7 @@ def run(args) -> int:
     atm = free_stream(args)
     from vleo.aero import AeroMesh
     from vleo.aero.stability import resolve_cg, stability
-    from vleo.dsmc.mesh import load_mesh
+    from vleo.geometry.mesh_io import load_mesh
 
     am = AeroMesh.from_mesh(load_mesh(args.mesh))
     import warnings as _w

@@ -87,18 +87,14 @@ class ProfileResult:
     f: np.ndarray
     metadata: dict = field(default_factory=dict)
 
-    def write(self, csv_path, png: bool = True) -> dict:
-        """Profile CSV, JSON sidecar (same stem) and, if png, the plot; each written atomically."""
+    def write(self, csv_path) -> dict:
+        """Profile CSV and JSON sidecar (same stem), each written atomically; {"csv": path, "json": path}. Its
+        figure is vleo.plots.profile.plot_profile's."""
         csv_path = Path(csv_path)
         paths = {"csv": csv_path, "json": csv_path.with_suffix(".json")}
-        if png:
-            paths["png"] = csv_path.with_suffix(".png")
         with atomic_path(paths["csv"]) as tmp:
             write_profile_csv(tmp, self.x, self.f)
         write_json(paths["json"], self.metadata)
-        if png:
-            from vleo.plots.profile import plot_profile
-            plot_profile(self, paths["png"])
         return paths
 
 

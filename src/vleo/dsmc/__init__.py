@@ -1,6 +1,8 @@
 """Free-molecular DSMC (collisionless test-particle tracing) on closed triangle meshes, in numba.
 
-`run_dsmc` is the entry point; see docs/dsmc.md for the model and the figures."""
+`run_dsmc` is the entry point; see docs/dsmc.md for the model and the figures. Its meshes are read and checked
+by vleo.geometry (`mesh_io.read_dsmc_mesh`, `mesh_io.load_mesh`, `mesh_checks.check_closed`); its flow-field maps
+are drawn by vleo.plots.field."""
 
 from vleo.dsmc._cache import apply_cache_policy, refresh_numba_cache
 
@@ -13,11 +15,8 @@ from vleo.dsmc import trace as _trace  # noqa: E402
 from vleo.dsmc import wall as _wall  # noqa: E402
 from vleo.dsmc.api import DsmcResult, run_dsmc  # noqa: E402
 from vleo.dsmc.bvh import Bvh, build_bvh  # noqa: E402
-from vleo.dsmc.closed_mesh import ClosedMesh, read_dsmc_mesh  # noqa: E402
-from vleo.dsmc.field import FieldSpec, FlowField, write_field_outputs  # noqa: E402
-from vleo.dsmc.mesh import check_closed, load_mesh, projected_area  # noqa: E402
+from vleo.dsmc.field import FieldSpec, FlowField  # noqa: E402
 
 apply_cache_policy(_rng, _bvh, _injection, _wall, _trace)
 
-__all__ = ["DsmcResult", "run_dsmc", "Bvh", "build_bvh", "FieldSpec", "FlowField", "write_field_outputs",
-           "check_closed", "load_mesh", "projected_area", "ClosedMesh", "read_dsmc_mesh"]
+__all__ = ["DsmcResult", "run_dsmc", "Bvh", "build_bvh", "FieldSpec", "FlowField"]

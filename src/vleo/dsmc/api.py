@@ -21,7 +21,6 @@ from vleo.dsmc import variance as vr_mod
 from vleo.dsmc.bvh import Bvh, build_bvh
 from vleo.dsmc.field import FieldSpec, FlowField
 from vleo.dsmc.injection import InjectionBox, allocate, face_fluxes
-from vleo.dsmc.mesh import as_dsmc_mesh, body_length, check_closed, is_convex, projected_area
 from vleo.dsmc.records import (
     NO_FIRST_FLIGHTS,
     NO_FIRST_HITS,
@@ -53,6 +52,10 @@ from vleo.dsmc.trace import (
     trace_chunk,
 )
 from vleo.errors import VleoInputError
+from vleo.geometry.convexity import is_convex
+from vleo.geometry.flow_facts import body_length, projected_area
+from vleo.geometry.mesh_checks import check_closed
+from vleo.geometry.mesh_io import as_dsmc_mesh
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.constants import K_B
 from vleo.physics.frames import flow_direction, lift_direction, side_direction

@@ -1,17 +1,14 @@
 """Flow field around the body: number density and mean velocity on an x-y grid (slab |z - z_c| < dz),
-from the track-length estimator, written as PNG maps and a legacy VTK file (ParaView)."""
+from the track-length estimator, written as a legacy VTK file (ParaView); vleo.plots.field draws its PNG maps."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
 from vleo.errors import VleoInputError
 from vleo.io import atomic_path
-
-MAX_HEIGHT_IN = 6.6  # figure height limit (the report's figures fit a 1000-px window)
 
 
 @dataclass(frozen=True)
@@ -73,37 +70,10 @@ class FlowField:
         with atomic_path(path) as tmp:
             tmp.write_text("\n".join(lines) + "\n")
 
-    def write_png(self, path, quantity: str = "number_density", outline=None, title: str = "") -> None:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        if quantity == "number_density":
-            data, label = self.number_density / self.free_stream_density, "n / n$_\\infty$"
-        else:
-            data, label = np.linalg.norm(self.velocity, axis=-1), "|mean velocity| / m s$^{-1}$"
-        ext = [self.x[0] - 0.5 * (self.x[1] - self.x[0]), self.x[-1] + 0.5 * (self.x[1] - self.x[0]),
-               self.y[0] - 0.5 * (self.y[1] - self.y[0]), self.y[-1] + 0.5 * (self.y[1] - self.y[0])]
-        aspect = (ext[3] - ext[2]) / (ext[1] - ext[0])
-        width = min(9.0, (MAX_HEIGHT_IN - 1.2) / aspect)  # a tall field (wings spread in y) fits a 1000-px window
-        fig, ax = plt.subplots(figsize=(width, width * aspect + 1.2))
-        im = ax.imshow(data.T, origin="lower", extent=ext, cmap="viridis", aspect="equal")
-        if outline is not None:
-            for seg in outline:
-                ax.plot(seg[:, 0], seg[:, 1], color="white", lw=1.0)
-        ax.set_xlabel("x / m")
-        ax.set_ylabel("y / m")
-        ax.set_title(title)
-        fig.colorbar(im, ax=ax, label=label, shrink=0.8)
-        with atomic_path(path) as tmp:
-            fig.savefig(tmp, dpi=120, bbox_inches="tight", format="png")
-        plt.close(fig)
-
 
 def mid_plane_outline(mesh, z: float):
     """Body cross-section at z as a list of (k, 2) polylines (for drawing over the maps)."""
-    if hasattr(mesh, "to_trimesh"):  # a ClosedMesh (vleo.dsmc.closed_mesh): trimesh draws the section
+    if hasattr(mesh, "to_trimesh"):  # a ClosedMesh (vleo.geometry.closed_mesh): trimesh draws the section
         mesh = mesh.to_trimesh()
     try:
         sec = mesh.section(plane_origin=[0.0, 0.0, z], plane_normal=[0.0, 0.0, 1.0])
@@ -112,15 +82,3 @@ def mid_plane_outline(mesh, z: float):
     if sec is None:
         return None
     return [sec.vertices[e.points][:, :2] for e in sec.entities]
-
-
-def write_field_outputs(field: FlowField, out_dir, mesh=None, title: str = "") -> list[Path]:
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    zc = 0.5 * (field.z_range[0] + field.z_range[1])
-    outline = mid_plane_outline(mesh, zc) if mesh is not None else None
-    paths = [out_dir / "field.vtk", out_dir / "number_density.png", out_dir / "velocity.png"]
-    field.write_vtk(paths[0])
-    field.write_png(paths[1], "number_density", outline, title)
-    field.write_png(paths[2], "velocity", outline, title)
-    return paths

@@ -8,8 +8,9 @@ import math
 
 from vleo.dsmc.api import DsmcResult, run_dsmc
 from vleo.dsmc.bvh import build_bvh
-from vleo.dsmc.mesh import as_dsmc_mesh, check_closed
 from vleo.errors import VleoInputError
+from vleo.geometry.mesh_checks import check_closed
+from vleo.geometry.mesh_io import as_dsmc_mesh
 
 MAX_REFINEMENTS = 2  # re-budgets after the final run, when it misses the target (see below)
 REFINE_ABOVE = 1.15  # ... by more than this factor (above the ~13 % scatter of a 32-batch error estimate)

@@ -1,5 +1,6 @@
 """One body, end to end: mesh + the sidecar facts (mesh_info plus what it is and how it compares with
-its analytic target). Used by `vleo mesh` and the workflow's mesh step."""
+its analytic target). Used by `vleo mesh` and the workflow's mesh step; vleo.plots.bodies.write_with_png writes
+a body with its rendering."""
 
 from __future__ import annotations
 
@@ -11,7 +12,7 @@ from vleo import paper
 from vleo.design.profile_io import SHAPES, profile_a_ref, profile_volume, read_profile_csv, validate_profile
 from vleo.errors import VleoInputError
 from vleo.geometry.bodies import MeshResolution, body_from_profile, reference_cylinder
-from vleo.geometry.meshinfo import mesh_info, write_body
+from vleo.geometry.meshinfo import mesh_info
 from vleo.geometry.rings import ring_design, ring_gas, ring_mesh, specular_drag_area, trace_meridional_rays
 
 
@@ -95,17 +96,3 @@ def ring_body(kind: int, length_m: float = paper.LENGTH_M, volume_m3: float = pa
     if design.kind == 2:
         info["paper_a_ref_m2"] = paper.RING2_A_REF_M2
     return mesh, info, design
-
-
-def write_with_png(mesh, info, stl_path, png=None, title=None, design=None):
-    """Write STL + JSON (and a PNG if `png` is a path or True: beside the STL)."""
-    info = write_body(mesh, stl_path, info)
-    if png:
-        from vleo.plots.bodies import render_body, render_ring
-
-        png_path = Path(stl_path).with_suffix(".png") if png is True else Path(png)
-        if design is not None:
-            render_ring(design, mesh, png_path)
-        else:
-            render_body(mesh, png_path, title)
-    return info

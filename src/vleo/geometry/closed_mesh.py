@@ -1,11 +1,11 @@
 """A closed triangle mesh without trimesh: a binary STL reader and the few mesh facts the DSMC uses (numpy
-only: the DSMC reads its meshes with it, `vleo.dsmc.read_dsmc_mesh`, and the mesh steps evaluate the DSMC's
+only: the DSMC reads its meshes with it, `vleo.geometry.mesh_io.read_dsmc_mesh`, and the mesh steps evaluate the DSMC's
 convex test with it on the STL they write).
 
 Why: `import trimesh` costs a DSMC job ~0.6-0.9 s CPU (it imports scipy, networkx, PIL, rtree), more than
 the rest of its start-up; the DSMC needs only vertices, faces and a handful of derived arrays.
 
-Bit-identity with the trimesh route (`vleo.dsmc.mesh.load_mesh`: `trimesh.load_mesh(process=False)`, then
+Bit-identity with the trimesh route (`vleo.geometry.mesh_io.load_mesh`: `trimesh.load_mesh(process=False)`, then
 `process(validate=False)`) is the contract, since every DSMC number follows from these arrays:
 - vertices that agree after rounding to 1e-8 m (trimesh's `tol.merge`) are one vertex, kept in the order
   of their first occurrence with that occurrence's coordinates; faces index them (int64);
@@ -17,7 +17,7 @@ Bit-identity with the trimesh route (`vleo.dsmc.mesh.load_mesh`: `trimesh.load_m
 - closedness and winding: every edge shared by exactly two faces, in opposite directions.
 benchmarks/mesh_equality.py checks all of this against trimesh on every mesh of a study run;
 tests/test_dsmc_closed_mesh.py on a set built in the test. Other formats (ASCII STL, OBJ, PLY, ...) keep
-the trimesh route (`vleo.dsmc.read_dsmc_mesh` falls back to it)."""
+the trimesh route (`vleo.geometry.mesh_io.read_dsmc_mesh` falls back to it)."""
 
 from __future__ import annotations
 

@@ -30,8 +30,8 @@ def is_convex(tm: trimesh.Trimesh) -> bool:
     its volume; the study's designs measure <= 1.3e-8.
 
     A mesh read from a study STL may carry the answer already (recorded by the mesh step for exactly these bytes:
-    `hull_convex` of a ClosedMesh from vleo.dsmc.read_dsmc_mesh, `remember_convexity` for a trimesh.Trimesh from
-    vleo.dsmc.load_mesh), and a trimesh.Trimesh keeps the answer once worked out: then it is returned without
+    `hull_convex` of a ClosedMesh from vleo.geometry.mesh_io.read_dsmc_mesh, `remember_convexity` for a trimesh.Trimesh from
+    vleo.geometry.mesh_io.load_mesh), and a trimesh.Trimesh keeps the answer once worked out: then it is returned without
     the hull."""
     known = getattr(tm, "hull_convex", None)
     cache = _trimesh_cache(tm)

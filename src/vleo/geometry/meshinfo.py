@@ -78,7 +78,7 @@ def write_body(mesh: trimesh.Trimesh, stl_path, info: dict | None = None) -> dic
 def stl_facts(data: bytes) -> dict:
     """What the DSMC would otherwise work out from the STL itself: the file's sha256 and `hull_convex`, the
     DSMC's convex test (vleo.geometry.convexity) on the mesh as the file stores it (float32 vertices,
-    merged as the DSMC's reader merges them). `vleo.dsmc.read_dsmc_mesh` uses the flag only while the
+    merged as the DSMC's reader merges them). `vleo.geometry.mesh_io.read_dsmc_mesh` uses the flag only while the
     file's bytes still have that hash."""
     from vleo.geometry.closed_mesh import ClosedMesh, binary_stl_corners
 

@@ -47,18 +47,14 @@ __all__ = [
     "dsmc_scaled_aero",
     "dsmc_scaled_panel",
     "load_body",
-    "plot_decay",
     "scaled",
     "scenario",
     "semi_major_axis_rate",
 ]
 
 
-def __getattr__(name):  # table and plot pull in pandas / matplotlib only when used
+def __getattr__(name):  # the table pulls in pandas only when used
     if name in ("decay_table", "load_body"):
         from vleo.orbit import table
         return getattr(table, name)
-    if name == "plot_decay":
-        from vleo.orbit.plot import plot_decay
-        return plot_decay
     raise AttributeError(name)

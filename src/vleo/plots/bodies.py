@@ -8,6 +8,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
+from vleo.geometry.meshinfo import write_body
 from vleo.io import atomic_path
 
 _LIGHT = np.array([-0.6, -0.5, 0.9]) / np.linalg.norm([-0.6, -0.5, 0.9])
@@ -142,3 +143,15 @@ def render_ring(design, mesh, png_path, n_rays: int = 9):
     ax.set_ylabel("r / m")
     ax.set_title(f"meridional section, theta = {design.mirror_angle_deg:.2f} deg", fontsize=9)
     return _save(fig, png_path, _fits_fixed(mesh))  # the section keeps its aspect inside its axes: never cut
+
+
+def write_with_png(mesh, info, stl_path, png=None, title=None, design=None):
+    """Write STL + JSON (and a PNG if `png` is a path or True: beside the STL)."""
+    info = write_body(mesh, stl_path, info)
+    if png:
+        png_path = Path(stl_path).with_suffix(".png") if png is True else Path(png)
+        if design is not None:
+            render_ring(design, mesh, png_path)
+        else:
+            render_body(mesh, png_path, title)
+    return info

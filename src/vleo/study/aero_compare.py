@@ -16,7 +16,7 @@ from vleo.physics.surface import Surface
 from vleo.study.grid import parse_body
 
 # Convexity of a mesh read from STL: its convex hull holds no more than this fraction of volume beyond the
-# body's own. vleo.dsmc.mesh.is_convex (the DSMC's and vleo.aero's test: every edge convex to 1e-9 x size) is
+# body's own. vleo.geometry.convexity.is_convex (the DSMC's and vleo.aero's test: every edge convex to 1e-9 x size) is
 # below the float32 rounding of STL vertices (6e-8 relative): coplanar trapezoids of a revolved frustum look
 # dented by 1e-8 x size (opt-a-t0-s0.95, 48 facets) and the sliver faces where shape (c)'s flat faces meet
 # its cylinder arcs by 1.5e-7 x size, so it calls every design concave. The hull's excess volume is ~1e-9 for
@@ -44,7 +44,7 @@ def aero_vs_dsmc_table(cases, atm: Atmosphere, wall_temperature_K: float) -> pd.
     DSMC case (the mesh's JSON) for the coefficients. Wall kernel tables are built once per (alpha_T, g).
     convex: `is_convex_stl` (float32-aware); convex_strict: the DSMC's and vleo.aero's own test (AeroMesh)."""
     from vleo.aero import AeroMesh, panel_loads, wall_table
-    from vleo.dsmc.mesh import load_mesh
+    from vleo.geometry.mesh_io import load_mesh
 
     tables, meshes, rows = {}, {}, []
     for case_id, body_id, mesh, a_ref, res in cases:

@@ -24,7 +24,8 @@ from vleo.study.grid import fmt_surface, parse_body
 def equivalent_wall(reference_dsmc: dict, mesh, atm, sigma_t: float, wall_temperature_K: float) -> dict:
     """The CLL wall (alpha_n at sigma_t) whose exact panel drag on `mesh` equals the reference's Maxwell
     DSMC drag; the record written to results/cll/equivalent_s{s}.json."""
-    from vleo.dsmc.mesh import as_trimesh, is_convex
+    from vleo.geometry.convexity import is_convex
+    from vleo.geometry.mesh_io import as_trimesh
     from vleo.physics.cll import cll_drag, equivalent_cll
 
     tm = as_trimesh(mesh)

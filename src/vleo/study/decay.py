@@ -305,10 +305,9 @@ def best_per_surface(df, scenario: str = "moderate", start_km=None) -> list:
     return out
 
 
-def altitude_figure(df, results, path, scenario: str = "moderate"):
-    """Altitude vs time for the reference and the best design per surface (first start altitude)."""
-    from vleo.orbit.plot import plot_decay
-
+def altitude_curves(df, results, scenario: str = "moderate") -> tuple[dict, str]:
+    """({label: DecayResult}, title) of the altitude figure (vleo.plots.orbit.plot_decay): the reference and the
+    best design per surface at the first start altitude."""
     sub = df[df["scenario"] == scenario]
     if sub.empty:
         scenario = df["scenario"].iloc[0]
@@ -328,7 +327,7 @@ def altitude_figure(df, results, path, scenario: str = "moderate"):
     title = f"{start_km:g} km, {scenario} activity: reference and best design per α_T = g"
     if skipped:
         title += f"\n(no re-entry, not drawn: {', '.join(skipped)})"
-    return plot_decay(curves, path, title)
+    return curves, title
 
 
 def decay_markdown(df) -> str:
@@ -341,7 +340,7 @@ def decay_markdown(df) -> str:
     return "\n".join(lines + _md(df[cols])) + "\n"
 
 
-__all__ = ["COLUMNS", "altitude_figure", "best_per_surface", "decay_cases", "decay_markdown", "decay_models",
+__all__ = ["COLUMNS", "altitude_curves", "best_per_surface", "decay_cases", "decay_markdown", "decay_models",
            "decay_study", "decay_table", "panel_key", "read_panels", "read_scenarios", "scenario_rows",
            "write_panels", "write_scenario",
            "ranking", "ranking_markdown"]
