@@ -21,12 +21,13 @@ from scipy.special import i0e
 
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.constants import K_B
-from vleo.walls import Surface
 from vleo.walls.maxwell_flux import half_range_moments, reemission_speed
 
 # Quadrature orders and the Gaussian half-width of the radial range, from the convergence study in
 # docs/aero.md (error vs a rule with twice the orders < 3e-13 of max Ktilde for H, O, Ar; s = 1.8 ... 11.6).
 # The peak of the integrand is ~1/s wide in angle and in gamma, so those orders grow with s.
+# `surface` below is a vleo.walls.maxwell.Surface, not imported here: that module imports this one for its
+# panel stress
 N_RADIAL = 48
 RADIAL_HALF_WIDTH = 8.5  # exp(-8.5^2) = 3e-32: the drifting Maxwellian is negligible farther from U
 N_GRID = 8193  # uniform gamma grid of the tables (cubic Lagrange interpolation per panel)
@@ -157,7 +158,7 @@ def interpolate(column, i, w):
     return w0 * column[i - 1] + w1 * column[i] + w2 * column[i + 1] + w3 * column[i + 2]
 
 
-def wall_table(atm: Atmosphere, surface: Surface, n_grid: int = N_GRID, n_chebyshev: int | None = None,
+def wall_table(atm: Atmosphere, surface, n_grid: int = N_GRID, n_chebyshev: int | None = None,
                n_radial: int = N_RADIAL, n_angle: int | None = None) -> WallTable:
     """Tabulate the PICLas wall kernel for `atm` and `surface` (alpha_T, g, T_w) on a uniform gamma grid."""
     alpha, g = float(surface.alpha_t), float(surface.g)
@@ -195,7 +196,7 @@ def wall_table(atm: Atmosphere, surface: Surface, n_grid: int = N_GRID, n_chebys
 _TABLES: dict = {}
 
 
-def shared_wall_table(atm: Atmosphere, surface: Surface) -> WallTable:
+def shared_wall_table(atm: Atmosphere, surface) -> WallTable:
     """`wall_table(atm, surface)` with the default quadrature, built once per (free stream, surface) in the
     process and shared (its arrays read-only): ~0.3-0.5 s CPU each, and the study's panel-model step builds 78
     databases over 5 surfaces, a free-form optimisation the same table five times. Same bits as a fresh one."""
