@@ -6,7 +6,7 @@ import os
 
 from snakemake.utils import min_version, validate
 
-from vleo.study import warm_process
+from vleo.runtime import warm_process
 
 # Jobs inherit this: the optimiser's small dense linear algebra only loses from BLAS threading, and the
 # DSMC's numba threads are set per rule from `threads:`.
@@ -21,9 +21,9 @@ configfile: "config/config.yaml"
 
 
 validate(config, "workflow/schemas/config.schema.yaml")
-from vleo.study.config_check import preflight
+from vleo.runtime.config_check import check_before_run
 
-preflight(config, workflow)  # cross-checks, stale locks
+check_before_run(config, workflow)  # cross-checks, stale locks
 
 
 include: "workflow/rules/common.smk"
@@ -51,7 +51,7 @@ report: "workflow/report/workflow.rst"
 
 
 # Local runs fork every job from one warm process that has imported numpy, scipy, trimesh, matplotlib,
-# pandas, numba and vleo already (vleo.study.warm_process, docs/speed.md); VLEO_WARM_PROCESS=0 turns it off.
+# pandas, numba and vleo already (vleo.runtime.warm_process, docs/speed.md); VLEO_WARM_PROCESS=0 turns it off.
 # Never for a cluster executor: its jobs run inside their own allocations.
 onstart:
     warm_process.start(workflow, ".snakemake/vleo-warm.sock")

@@ -1,6 +1,6 @@
 # vleo study configuration: the paper's full grid, written out for readability. Every value here is the
 # schema's default (workflow/schemas/config.schema.yaml, the one home of defaults and meanings; checked by
-# tests/test_config_doc.py); config/README.md, generated from the schema, documents every key.
+# tests/runtime/test_config_doc.py); config/README.md, generated from the schema, documents every key.
 
 atmosphere:
   source: table            # table: the paper's Table 3 below; msis: NRLMSISE-00 via pymsis (block `msis`)

@@ -1,4 +1,4 @@
-# Reduced grid for CI and the end-to-end test (tests/test_workflow_e2e.py): every step and every table of
+# Reduced grid for CI and the end-to-end test (tests/workflow/test_workflow_e2e.py): every step and every table of
 # the study, at low particle counts and mesh resolution. Merged over config/config.yaml:
 #   snakemake -j2 --configfile config/test.yaml
 grid:
@@ -65,4 +65,4 @@ freeform:                        # one design per kind of surface, coarse polyto
   resolutions: [[3, 8], [4, 8]]
   resolution_surfaces: [0.95]
   resolution_symmetries: [axisymmetric, quad]
-  payload: {box: [0.3, 0.06, 0.06]}  # must fit inside each body (tests/test_workflow_freeform.py)
+  payload: {box: [0.3, 0.06, 0.06]}  # must fit inside each body (tests/workflow/test_workflow_freeform.py)

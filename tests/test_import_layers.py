@@ -3,7 +3,7 @@ vleo.plots draws (imports matplotlib).
 
 The scan reads every module's source (no import runs): module-level and function-level imports alike, TYPE_CHECKING
 ones included. `from pkg import name` is an edge to the submodule `pkg.name` where that is a module, else to `pkg`
-(whose __init__ defines or re-exports `name`). The warm process's pre-import list (vleo.study.warm_process.PRELOAD)
+(whose __init__ defines or re-exports `name`). The warm process's pre-import list (vleo.runtime.warm_process.PRELOAD)
 names modules as strings for importlib: it is not an import of this module's code and is not scanned."""
 
 from __future__ import annotations
@@ -28,6 +28,7 @@ LAYERS = (
     ("vleo.orbit",),
     ("vleo.study",),
     ("vleo.plots",),
+    ("vleo.runtime",),
     ("vleo.preflight", "vleo.commands"),
     ("vleo.cli", "vleo.__main__"),
 )

@@ -7,7 +7,7 @@ Compared bit for bit (np.array_equal, same dtype): vertices, faces, face normals
 centres, bounds, area centroid, volume, centre of mass, and the converted `to_trimesh()`'s vertices, faces
 and normals; equal: closed, consistently wound, Euler number, is_volume, and `is_convex` (qhull's volume for a
 ClosedMesh, trimesh's hull mesh for a Trimesh, printed side by side). Run once by hand
-(docs/speed.md); the unit test (tests/test_dsmc_closed_mesh.py) covers a small set built in the test."""
+(docs/speed.md); the unit test (tests/geometry/test_closed_mesh.py) covers a small set built in the test."""
 
 from __future__ import annotations
 

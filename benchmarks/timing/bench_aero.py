@@ -113,7 +113,7 @@ def validate(args):
     from vleo.physics.frames import side_direction
 
     n = args.particles
-    print(f"\nPanel model (piclas) vs DSMC, {n:.0e} particles per case, 32 batches, {args.threads} thread(s), "
+    print(f"\nPanel model (maxwell) vs DSMC, {n:.0e} particles per case, 32 batches, {args.threads} thread(s), "
           f"paper atmosphere, wall 300 K. Δ in DSMC standard errors (σ).\n")
     print("| body | χ / ° | α_T | g | DSMC drag / N | panel drag / N | Δ drag / σ | DSMC lift / N | panel lift / N "
           "| Δ lift / σ | max \\|Δ M_i\\| / σ |")

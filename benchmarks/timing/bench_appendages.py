@@ -120,7 +120,7 @@ def validation(n=1_000_000):
         return trimesh.creation.box(extents=ext, transform=tf)
 
     def sentman(mesh, gas, surface, aoa=0.0, faces=None):
-        f = panel_forces(mesh.face_normals, mesh.area_faces, gas, surface, aoa, model="maxwell")
+        f = panel_forces(mesh.face_normals, mesh.area_faces, gas, surface, aoa, model="sentman")
         return float((f if faces is None else f[faces]).sum(axis=0) @ flow_direction(aoa))
 
     rows = []
@@ -136,7 +136,7 @@ def validation(n=1_000_000):
     for g in (0.95, 0.0):
         s = Surface(1.0, g)
         add(f"edge-on plate 0.2x0.1x0.002, g={g}", run_dsmc(plate, atm, s, n, seed=1, convex_shortcut=False),
-            sentman(plate, atm, s), "Sentman maxwell, convex box")
+            sentman(plate, atm, s), "Sentman mix, convex box")
     for th_deg in (15.0, 45.0):
         s = Surface(1.0, 0.95)
         th = np.radians(th_deg)

@@ -4,7 +4,7 @@
 
 Builds the rule's inputs as workflow/rules/decay.smk does (config/config.yaml with the schema's defaults,
 the aligned cases of the grid) from an existing results/ directory (its DSMC JSONs and meshes), runs
-vleo.study.decay.decay_study and prints its CPU seconds (time.process_time); --save writes the table
+vleo.study.decay_lifetimes.decay_study and prints its CPU seconds (time.process_time); --save writes the table
 (as the rule writes it) to compare two versions bit for bit."""
 
 import argparse
@@ -18,7 +18,7 @@ from snakemake.utils import validate
 
 from vleo.io import read_json
 from vleo.physics.atmosphere import Atmosphere
-from vleo.study.decay import decay_cases, decay_study
+from vleo.study.decay_lifetimes import decay_cases, decay_study
 from vleo.study.grid import study_cases
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -40,7 +40,7 @@ def main(argv=None) -> int:
     from vleo.geometry.bodies import MeshResolution
     from vleo.geometry.build import profile_body, reference_body, ring_body
     from vleo.physics.atmosphere import Atmosphere
-    from vleo.study.stability import roll_table, stability_cases, stability_table
+    from vleo.study.stability_table import roll_table, stability_cases, stability_table
 
     cfg = yaml.safe_load((ROOT / "config/config.yaml").read_text())
     cases = stability_cases(cfg)

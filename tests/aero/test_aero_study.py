@@ -1,4 +1,4 @@
-"""vleo.study.aero_compare: the panel-vs-DSMC table of the workflow (rule aero_vs_dsmc) on synthetic DSMC rows."""
+"""vleo.study.aero_vs_dsmc: the panel-vs-DSMC table of the workflow (rule aero_vs_dsmc) on synthetic DSMC rows."""
 
 import numpy as np
 import pytest
@@ -6,7 +6,7 @@ import trimesh
 
 from vleo.aero import panel_loads
 from vleo.physics.atmosphere import Atmosphere
-from vleo.study.aero_compare import COLUMNS, aero_vs_dsmc_table, agreement_summary
+from vleo.study.aero_vs_dsmc import COLUMNS, aero_vs_dsmc_table, agreement_summary
 from vleo.walls import Surface
 
 
@@ -38,7 +38,7 @@ def test_convexity_survives_float32_stl_vertices(tmp_path):
     from vleo.geometry.bodies import MeshResolution
     from vleo.geometry.build import profile_body, ring_body
     from vleo.geometry.mesh_io import load_mesh
-    from vleo.study.aero_compare import is_convex_stl
+    from vleo.study.aero_vs_dsmc import is_convex_stl
 
     r = optimise_profile("a", 0, 0.95, n_sections=20)
     mesh, _ = profile_body(r.x, r.f, "a", MeshResolution(n_around=48, n_along=1))

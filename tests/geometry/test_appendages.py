@@ -218,7 +218,7 @@ def test_part_breakdown_error_bars_and_mr_share_callable(atm):
 
 # ------------------------------------------------------------------------------------- validation cases
 def _sentman(mesh, atm, surface, aoa=0.0, faces=None):
-    f = panel_forces(mesh.face_normals, mesh.area_faces, atm, surface, aoa, model="maxwell")
+    f = panel_forces(mesh.face_normals, mesh.area_faces, atm, surface, aoa, model="sentman")
     if faces is not None:
         f = f[faces]
     return float(f.sum(axis=0) @ flow_direction(aoa))

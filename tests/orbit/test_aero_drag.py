@@ -74,7 +74,7 @@ def test_interpolation_against_exact_on_msis(model):
     assert fast[0] != fast[-1]  # follows the composition
 
 
-def test_full_accommodation_is_sentman_maxwell(cylinder):
+def test_full_accommodation_is_the_sentman_mix(cylinder):
     # the PICLas wall at alpha_T = 1 is Sentman's diffuse + specular wall (docs/aero.md)
     wall = Surface(1.0, 0.7, 300.0)
     aero = AeroPanel(cylinder, wall)
@@ -136,13 +136,13 @@ def test_cli_scaled_panel_at_given_atmosphere(tmp_path, cylinder):
     res.write_text(json.dumps({"cda_m2": 0.0304, "alpha_t": 0.95, "g": 0.95}))
     atm_json = tmp_path / "atm.json"
     atm_json.write_text(json.dumps(ATM.as_table()))
-    for panel, tol in (("aero", 0.01), ("sentman", 0.15)):  # Sentman maxwell assumes alpha_T = 1
+    for panel, tol in (("aero", 0.01), ("sentman", 0.15)):  # the Sentman mix assumes alpha_T = 1
         out = tmp_path / f"{panel}.csv"
-        assert main(["lifetime", "--mass", "4", "--body", str(res), "--panel-mesh", str(stl), "--panel", panel,
+        assert main(["decay", "--mass", "4", "--body", str(res), "--panel-mesh", str(stl), "--panel", panel,
                      "--atmosphere", str(atm_json), "--start-km", "250", "--solar", "high", "--out", str(out)]) == 0
         meta = json.loads(out.with_suffix(".json").read_text())["body"]
         assert meta["panel"] == panel and abs(meta["scale"] - 1.0) < tol
-    assert main(["lifetime", "--mass", "4", "--body", str(res), "--panel-mesh", str(stl), "--atmosphere",
+    assert main(["decay", "--mass", "4", "--body", str(res), "--panel-mesh", str(stl), "--atmosphere",
                  str(tmp_path / "missing.json"), "--out", str(tmp_path / "x.csv")]) == 2
 
 
@@ -150,7 +150,7 @@ def test_state_round_trip_through_the_decay_panels_file_is_bit_identical(tmp_pat
     """`decay_panels` writes each body's panel state once; the scenario jobs rebuild the model from it. The
     rebuilt model must give the same C_D A in every bit (the decay table is byte-identical either way), on a
     convex body and on a shaded concave one, inside the interpolation box and outside it (exact path)."""
-    from vleo.study.decay import panel_key, read_panels, write_panels
+    from vleo.study.decay_lifetimes import panel_key, read_panels, write_panels
 
     ring = ring_body(2, resolution=MeshResolution(n_around=48))[0]
     stls = []

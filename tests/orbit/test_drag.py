@@ -42,8 +42,8 @@ def test_constant_from_result_keys(tmp_path):
 def test_sentman_mesh_is_drag_over_q(mesh):
     atm = Atmosphere.paper_350km()
     surface = Surface(0.95, 0.95)
-    model = SentmanMesh(mesh, surface, "maxwell")
-    assert model.cda_m2(atm) == pytest.approx(mesh_forces(mesh, atm, surface, model="maxwell")["drag_N"]
+    model = SentmanMesh(mesh, surface, "sentman")
+    assert model.cda_m2(atm) == pytest.approx(mesh_forces(mesh, atm, surface, model="sentman")["drag_N"]
                                               / atm.dynamic_pressure_Pa, rel=1e-12)
     with pytest.raises(VleoInputError):
         SentmanMesh(mesh, surface, "cosine")
@@ -60,7 +60,7 @@ def test_scaled_panel_matches_dsmc_at_study_point(mesh):
         Scaled(ConstantCdA(0.02), float("nan"))
 
 
-@pytest.mark.parametrize("model", ["maxwell", "appendix_b"])
+@pytest.mark.parametrize("model", ["sentman", "appendix_b"])
 def test_batched_panel_equals_mesh_forces(mesh, model):
     surface = Surface(0.8, 0.65)
     panel = SentmanMesh(mesh, surface, model, aoa_deg=2.0)

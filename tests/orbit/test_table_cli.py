@@ -41,7 +41,7 @@ def result_json(tmp_path):
 
 def test_cli_writes_curve_sidecar_png(tmp_path, result_json):
     out = tmp_path / "o" / "decay.csv"
-    rc = main(["lifetime", "--mass", "4", "--body", str(result_json), "--start-km", "300", "--solar", "high",
+    rc = main(["decay", "--mass", "4", "--body", str(result_json), "--start-km", "300", "--solar", "high",
                "--start-date", "2025-01-01", "--out", str(out), "--png"])
     assert rc == 0
     import pandas as pd
@@ -52,6 +52,17 @@ def test_cli_writes_curve_sidecar_png(tmp_path, result_json):
     assert side["lifetime_d"] == pytest.approx(df.t_d.iloc[-1]) and side["inputs"]["scenario"] == "high"
     assert side["body"]["alpha_t"] == 0.95
     assert out.with_suffix(".png").exists()
+
+
+def test_lifetime_is_the_former_name_of_decay(tmp_path, result_json, capsys):
+    """`vleo lifetime` (an alias for one release) writes what `vleo decay` writes, and says it is the old name."""
+    args = ["--mass", "4", "--body", str(result_json), "--start-km", "250", "--solar", "high",
+            "--start-date", "2025-01-01"]
+    assert main(["decay", *args, "--out", str(tmp_path / "new.csv")]) == 0
+    assert "now `vleo decay`" not in capsys.readouterr().err
+    assert main(["lifetime", *args, "--out", str(tmp_path / "old.csv")]) == 0
+    assert "now `vleo decay`" in capsys.readouterr().err
+    assert (tmp_path / "old.csv").read_bytes() == (tmp_path / "new.csv").read_bytes()
 
 
 @pytest.mark.parametrize("args, word", [

@@ -1,7 +1,7 @@
 # Functions and constants of appendages.smk (kept apart from its rules: snakemake --lint).
 from vleo.study.appendage_study import app_body, fmt_cant
 
-APP = config["appendages"]  # checked before any rule by vleo.study.config_check
+APP = config["appendages"]  # checked before any rule by vleo.runtime.config_check
 
 
 def app_cases():

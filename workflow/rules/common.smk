@@ -122,7 +122,7 @@ def _label(wildcards):
 
 def case_record_specs(cases):
     """[body id, case stem, mass_kg, label] of each case: what the lifetime step takes from its wildcards and
-    params, for the steps that build many case records in one process (vleo.study.records.case_records)."""
+    params, for the steps that build many case records in one process (vleo.study.case_rows.case_records)."""
     return [
         [c.body, c.stem, _mass_kg(SimpleNamespace(body=c.body)), _label(SimpleNamespace(body=c.body))] for c in cases
     ]

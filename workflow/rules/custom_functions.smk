@@ -3,7 +3,7 @@ import sys
 
 from vleo.errors import VleoInputError
 from vleo.geometry.examples import EXAMPLES
-from vleo.geometry.user_mesh import parse_custom_bodies, preflight
+from vleo.geometry.user_mesh import check_user_bodies, parse_custom_bodies
 
 # meshes the workflow generates itself (config/examples): checked by their mesh_user job, not at parse time
 EXAMPLE_MESHES = [f"{RESULTS}/examples/{name}.stl" for name in EXAMPLES]
@@ -14,7 +14,7 @@ def _user_bodies():
     the file and the problem before any job runs; notes (repairs, unit guesses, fine meshes) to stderr."""
     try:
         specs = parse_custom_bodies(config["custom_bodies"], config["body"]["mass_kg"])
-        notes = preflight(specs, skip_missing=EXAMPLE_MESHES)
+        notes = check_user_bodies(specs, skip_missing=EXAMPLE_MESHES)
     except VleoInputError as exc:
         print(f"vleo: bad user body: {exc}", file=sys.stderr)
         sys.exit(2)

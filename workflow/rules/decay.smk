@@ -1,6 +1,6 @@
 # Lifetime through a decaying orbit (NRLMSISE-00, solar scenarios; docs/orbit.md): every aligned body of the
 # grid at its surface, drag from the exact panel model scaled to the body's DSMC C_D A at the study free stream.
-from vleo.study.decay import decay_cases
+from vleo.study.decay_lifetimes import decay_cases
 
 DECAY_CASES = decay_cases(CASES)
 

@@ -5,7 +5,7 @@
 from vleo.study.freeform_study import spec_config
 from vleo.study.grid import freeform_cases
 
-FREEFORM = config["freeform"]  # checked before any rule by vleo.study.config_check
+FREEFORM = config["freeform"]  # checked before any rule by vleo.runtime.config_check
 FREEFORM_CASES = freeform_cases(FREEFORM)
 FREEFORM_BODIES = list(dict.fromkeys(c.body for c in FREEFORM_CASES))
 FREEFORM_SURFACES = [float(s) for s in FREEFORM["surfaces"]] if FREEFORM_CASES else []

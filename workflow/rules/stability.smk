@@ -1,6 +1,6 @@
 # Static attitude stability of every body of the study (docs/stability.md): the exact panel model about the
 # CG, DSMC moment checks as ordinary cases of the `dsmc` rule, the roll-orientation sweep of shapes (b), (c).
-from vleo.study.stability import dsmc_check_cases, stability_cases
+from vleo.study.stability_table import dsmc_check_cases, stability_cases
 
 STABILITY_CASES = stability_cases(config)
 STABILITY_BODIES = list(dict.fromkeys(c.body for c in STABILITY_CASES))

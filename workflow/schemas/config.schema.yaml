@@ -1,6 +1,6 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 # The one home of the study's defaults and of the meaning of every key: config/README.md is generated
-# from this file (python -m vleo.study.config_doc) and tests/test_config_doc.py fails when the README,
+# from this file (python -m vleo.runtime.config_doc) and tests/runtime/test_config_doc.py fails when the README,
 # this schema or config/config.yaml (the paper's grid written out) disagree.
 description: vleo study configuration (config/config.yaml). Unknown keys are errors.
 type: object

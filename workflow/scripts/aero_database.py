@@ -2,12 +2,12 @@
 writes it (CSV + JSON sidecar + PNG), with the study's atmosphere, wall temperature and the mesh's A_ref.
 One process for all of them: the imports (~2.6 s) are paid once, not once per database."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
 from vleo.cli import main
 from vleo.io import read_json
-from vleo.study.adapter import setup
+from vleo.runtime.adapter import setup
 
 log = setup(snakemake)
 p, inp, out = snakemake.params, snakemake.input, snakemake.output

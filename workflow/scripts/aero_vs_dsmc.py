@@ -1,12 +1,12 @@
 """Adapter: every DSMC result + its mesh -> panel model (piclas, appendix_b) vs DSMC drag (CSV + Markdown)."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
 from vleo.io import read_json
 from vleo.physics.atmosphere import Atmosphere
-from vleo.study.adapter import setup
-from vleo.study.aero_compare import aero_vs_dsmc_table, agreement_summary
+from vleo.runtime.adapter import setup
+from vleo.study.aero_vs_dsmc import aero_vs_dsmc_table, agreement_summary
 from vleo.study.tables import write_table
 
 log = setup(snakemake)

@@ -1,12 +1,12 @@
 """Adapter: every case's DSMC result + mesh facts -> its record (beta, lifetime), all_cases.csv and the paper's
 tables (CSV + Markdown)."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
+from vleo.runtime.adapter import setup
 from vleo.study import aggregate as agg
-from vleo.study.adapter import setup
-from vleo.study.records import case_records
+from vleo.study.case_rows import case_records
 from vleo.study.tables import write_table
 
 log = setup(snakemake)

@@ -1,7 +1,7 @@
 """Adapter: one appendage case -> DSMC (all reflections, first hits only, per part), panel model; the bare
 base body's drag from the study's dsmc case (input base_dsmc)."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
 from pathlib import Path
@@ -9,7 +9,7 @@ from pathlib import Path
 from vleo.geometry.mesh_io import read_dsmc_mesh
 from vleo.io import read_json, write_json
 from vleo.physics.atmosphere import Atmosphere
-from vleo.study.adapter import rule_threads, setup
+from vleo.runtime.adapter import rule_threads, setup
 from vleo.study.appendage_study import run_case
 from vleo.walls import Surface
 

@@ -1,6 +1,6 @@
 """Adapter: appendages table -> drag vs cant per surface, drag per part, shape renders."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
 import matplotlib.pyplot as plt
@@ -9,7 +9,7 @@ import trimesh
 
 from vleo.io import atomic_path
 from vleo.plots.bodies import render_shapes
-from vleo.study.adapter import setup
+from vleo.runtime.adapter import setup
 from vleo.study.appendage_study import KINDS
 
 log = setup(snakemake)

@@ -1,12 +1,12 @@
 """Adapter: panel model vs DSMC per species on one appendage configuration -> CSV + Markdown."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
 from vleo.geometry.mesh_io import read_dsmc_mesh
 from vleo.io import read_json
 from vleo.physics.atmosphere import Atmosphere
-from vleo.study.adapter import rule_threads, setup
+from vleo.runtime.adapter import rule_threads, setup
 from vleo.study.appendage_study import species_rows, write_species_table
 from vleo.walls import Surface
 

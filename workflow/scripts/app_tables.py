@@ -1,13 +1,13 @@
 """Adapter: appendage case records -> appendages table, least-drag cant per surface, static margin vs drag cost."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
 from vleo.geometry.mesh_io import load_mesh
 from vleo.io import read_json
 from vleo.physics.atmosphere import Atmosphere
+from vleo.runtime.adapter import setup
 from vleo.study import appendage_study as app
-from vleo.study.adapter import setup
 from vleo.study.tables import to_markdown, write_table
 
 log = setup(snakemake)

@@ -1,10 +1,10 @@
 """Adapter: config atmosphere -> results/atmosphere.json and Tables 3, 5."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
 from vleo.io import write_json
-from vleo.study.adapter import setup
+from vleo.runtime.adapter import setup
 from vleo.study.grid import atmosphere_from_config
 from vleo.study.tables import atmosphere_table, refill_table, write_table
 

@@ -1,11 +1,11 @@
 """Adapter: all_cases.csv -> designs of other objectives beside the paper-objective ones (CSV + Markdown)."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
 import pandas as pd
 
-from vleo.study.adapter import setup
+from vleo.runtime.adapter import setup
 from vleo.study.aggregate import better_designs_table
 from vleo.study.tables import write_table
 

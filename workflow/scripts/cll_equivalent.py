@@ -1,13 +1,13 @@
 """Adapter: the reference's Maxwell DSMC drag at one surface -> the drag-equivalent CLL wall (JSON)."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
 from vleo.geometry.mesh_io import load_mesh
 from vleo.io import read_json, write_json
 from vleo.physics.atmosphere import Atmosphere
-from vleo.study.adapter import setup
-from vleo.study.cll_study import equivalent_wall
+from vleo.runtime.adapter import setup
+from vleo.study.cll_ranking import equivalent_wall
 
 log = setup(snakemake)
 i, p = snakemake.input, snakemake.params

@@ -1,11 +1,11 @@
 """Adapter: Maxwell and CLL DSMC results of the CLL section's designs -> results/tables/cll_ranking.{csv,md,json}."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
 from vleo.io import atomic_path, read_json, write_json
-from vleo.study.adapter import setup
-from vleo.study.cll_study import ranking_markdown, ranking_table
+from vleo.runtime.adapter import setup
+from vleo.study.cll_ranking import ranking_markdown, ranking_table
 
 log = setup(snakemake)
 i, p = snakemake.input, snakemake.params

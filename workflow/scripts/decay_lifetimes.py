@@ -1,12 +1,12 @@
 """Adapter: every scenario's decay rows and curves -> decay lifetimes table, ranking and altitude figure."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
 from vleo.io import atomic_path
 from vleo.plots.orbit import plot_decay
-from vleo.study.adapter import setup
-from vleo.study.decay import (
+from vleo.runtime.adapter import setup
+from vleo.study.decay_lifetimes import (
     altitude_curves,
     decay_markdown,
     decay_table,

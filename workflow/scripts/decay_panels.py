@@ -1,12 +1,12 @@
 """Adapter: the aligned bodies' meshes -> their exact panel models' state for the decay study (one npz)."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
 import time
 
-from vleo.study.adapter import setup
-from vleo.study.decay import write_panels
+from vleo.runtime.adapter import setup
+from vleo.study.decay_lifetimes import write_panels
 
 log = setup(snakemake)
 t0 = time.perf_counter()

@@ -1,15 +1,15 @@
 """Adapter: DSMC results + decay panels (or meshes) + the study free stream -> one scenario's decay rows and
 altitude curves."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
 import time
 
 from vleo.io import read_json
 from vleo.physics.atmosphere import Atmosphere
-from vleo.study.adapter import setup
-from vleo.study.decay import decay_models, read_panels, scenario_rows, write_scenario
+from vleo.runtime.adapter import setup
+from vleo.study.decay_lifetimes import decay_models, read_panels, scenario_rows, write_scenario
 
 log = setup(snakemake)
 p, i, o, w = snakemake.params, snakemake.input, snakemake.output, snakemake.wildcards

@@ -1,6 +1,6 @@
 """Adapter: one body at one (alpha_T, g, aoa) -> DSMC result JSON + F_d/A along the body."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
 from vleo.dsmc import run_dsmc
@@ -8,7 +8,7 @@ from vleo.dsmc.precision import run_dsmc_to_precision
 from vleo.geometry.mesh_io import read_dsmc_mesh
 from vleo.io import read_json, write_json
 from vleo.physics.atmosphere import Atmosphere
-from vleo.study.adapter import rule_threads, setup
+from vleo.runtime.adapter import rule_threads, setup
 from vleo.walls import Surface
 
 log = setup(snakemake, numba=True)

@@ -1,6 +1,6 @@
 """Adapter: one body and case -> number density and velocity maps (PNG) and a VTK file."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
 from vleo.dsmc import FieldSpec, run_dsmc
@@ -9,7 +9,7 @@ from vleo.geometry.mesh_io import read_dsmc_mesh
 from vleo.io import read_json
 from vleo.physics.atmosphere import Atmosphere
 from vleo.plots.field import write_field_png
-from vleo.study.adapter import rule_threads, setup
+from vleo.runtime.adapter import rule_threads, setup
 from vleo.walls import Surface
 
 log = setup(snakemake, numba=True)

@@ -1,12 +1,12 @@
 """Adapter: F_d/A along x of the reference and shape (a) with every tail -> figure."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
 import pandas as pd
 
 from vleo.plots.study import plot_fd_over_x
-from vleo.study.adapter import setup
+from vleo.runtime.adapter import setup
 
 log = setup(snakemake)
 curves = [("reference", pd.read_csv(snakemake.input.reference))]

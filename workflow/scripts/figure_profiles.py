@@ -1,13 +1,13 @@
 """Adapter: optimised profiles of one surface -> figure."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
 import numpy as np
 
 from vleo.io import read_json
 from vleo.plots.study import plot_profiles
-from vleo.study.adapter import setup
+from vleo.runtime.adapter import setup
 
 log = setup(snakemake)
 profiles = []

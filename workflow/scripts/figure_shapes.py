@@ -1,12 +1,12 @@
 """Adapter: for every surface and tail, the three 3D shapes -> side-by-side figure (all figures in one process)."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
 import trimesh
 
 from vleo.plots.bodies import render_shapes
-from vleo.study.adapter import setup
+from vleo.runtime.adapter import setup
 
 log = setup(snakemake)
 labels = {"a": "(a) rotated", "b": "(b) extruded", "c": "(c) overlap"}

@@ -1,12 +1,12 @@
 """Adapter: aggregated tables -> angle-of-attack and lifetime-change figures."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
 import pandas as pd
 
 from vleo.plots.study import plot_aoa, plot_lifetime_change
-from vleo.study.adapter import setup
+from vleo.runtime.adapter import setup
 
 log = setup(snakemake)
 plot_aoa(pd.read_csv(snakemake.input.aoa), snakemake.output.aoa, f"alpha_T = g = {snakemake.params.aoa_surface:.2f}")

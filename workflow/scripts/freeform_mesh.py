@@ -1,11 +1,11 @@
 """Adapter: free-form optimum JSON -> closed convex STL in the study frame + JSON facts + PNG rendering."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
 from vleo.io import read_json
 from vleo.plots.bodies import write_with_png
-from vleo.study.adapter import setup
+from vleo.runtime.adapter import setup
 from vleo.study.freeform_study import freeform_body_mesh
 
 log = setup(snakemake)

@@ -1,9 +1,9 @@
 """Adapter: one free-form design at one resolution level of the resolution study -> optimum JSON."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
-from vleo.study.adapter import setup
+from vleo.runtime.adapter import setup
 from vleo.study.freeform_study import optimise_to_json
 
 log = setup(snakemake)

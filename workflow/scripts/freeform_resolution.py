@@ -1,11 +1,11 @@
 """Adapter: the optimum at every resolution level -> resolution / multi-start table."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
 from vleo.design.freeform_study import revolved_verdict
 from vleo.io import read_json
-from vleo.study.adapter import setup
+from vleo.runtime.adapter import setup
 from vleo.study.freeform_study import resolution_table, result_row
 from vleo.study.tables import write_table
 

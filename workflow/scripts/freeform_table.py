@@ -1,16 +1,16 @@
 """Adapter: the case records (DSMC result + mesh facts -> beta, lifetime) of the free-form bodies and of the
 compared cases -> freeform_designs table."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
 from vleo.io import read_json
 from vleo.physics.atmosphere import Atmosphere
-from vleo.study.adapter import setup
-from vleo.study.aero_compare import aero_vs_dsmc_table
+from vleo.runtime.adapter import setup
+from vleo.study.aero_vs_dsmc import aero_vs_dsmc_table
 from vleo.study.aggregate import all_cases_table
-from vleo.study.freeform_table import freeform_designs_table, payload_text, select_cases, summary_lines
-from vleo.study.records import case_records
+from vleo.study.case_rows import case_records
+from vleo.study.freeform_designs import freeform_designs_table, payload_text, select_cases, summary_lines
 from vleo.study.tables import write_table
 
 log = setup(snakemake)

@@ -1,13 +1,13 @@
 """Adapter: the free-form optima's meshes -> one figure, front / side / top view of each."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
 from vleo.geometry.mesh_io import load_mesh
 from vleo.geometry.meshinfo import sidecar_path
 from vleo.io import read_json
 from vleo.plots.freeform import render_views
-from vleo.study.adapter import setup
+from vleo.runtime.adapter import setup
 
 log = setup(snakemake)
 meshes, notes = {}, {}

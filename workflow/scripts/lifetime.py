@@ -1,10 +1,10 @@
 """Adapter: one DSMC result + mesh facts -> ballistic coefficient and lifetime (one all_cases row)."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
-from vleo.study.adapter import setup
-from vleo.study.records import write_case_record
+from vleo.runtime.adapter import setup
+from vleo.study.case_rows import write_case_record
 
 log = setup(snakemake)
 p = snakemake.params

@@ -1,12 +1,12 @@
 """Adapter: one appendage configuration at one cant on its base body -> STL + JSON (part labels) + PNG."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
 from vleo.geometry.mesh_io import load_mesh
 from vleo.io import read_json
 from vleo.plots.bodies import write_with_png
-from vleo.study.adapter import setup
+from vleo.runtime.adapter import setup
 from vleo.study.appendage_study import build_mesh
 
 log = setup(snakemake)

@@ -2,7 +2,7 @@
 STL + JSON facts + PNG rendering. One process for both steps (the start-up and imports cost more than the
 work); the mesh is built from the profile CSV as written, as a separate mesh step would read it."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
 from vleo.design.optimise import optimise_profile
@@ -12,7 +12,7 @@ from vleo.io import read_json
 from vleo.physics.atmosphere import Atmosphere
 from vleo.plots.bodies import write_with_png
 from vleo.plots.profile import plot_profile
-from vleo.study.adapter import setup
+from vleo.runtime.adapter import setup
 from vleo.walls import Surface
 
 log = setup(snakemake)

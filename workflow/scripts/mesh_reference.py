@@ -1,12 +1,12 @@
 """Adapter: the reference cylinder -> watertight STL + JSON facts + PNG rendering."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
 from vleo.geometry.bodies import MeshResolution
 from vleo.geometry.build import reference_body
 from vleo.plots.bodies import write_with_png
-from vleo.study.adapter import setup
+from vleo.runtime.adapter import setup
 
 log = setup(snakemake)
 p, out = snakemake.params, snakemake.output

@@ -1,6 +1,6 @@
 """Adapter: ring (1), (2) or (3) in the study's atmosphere -> watertight STL + JSON facts + PNG rendering."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
 from vleo.geometry.bodies import MeshResolution
@@ -8,7 +8,7 @@ from vleo.geometry.build import ring_body
 from vleo.io import read_json
 from vleo.physics.atmosphere import Atmosphere
 from vleo.plots.bodies import write_with_png
-from vleo.study.adapter import setup
+from vleo.runtime.adapter import setup
 
 log = setup(snakemake)
 p, out = snakemake.params, snakemake.output

@@ -1,11 +1,11 @@
 """Adapter: a user's mesh (config custom_bodies) -> checked, normalised watertight STL + JSON facts + PNG."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
 from vleo.geometry.user_mesh import spec_from_params, user_body
 from vleo.plots.bodies import write_with_png
-from vleo.study.adapter import setup
+from vleo.runtime.adapter import setup
 
 log = setup(snakemake)
 name, out = snakemake.wildcards.name, snakemake.output

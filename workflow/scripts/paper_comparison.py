@@ -1,12 +1,12 @@
 """Adapter: all_cases.csv -> paper_comparison.csv/.md/.html."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
 import pandas as pd
 
-from vleo.study.adapter import setup
-from vleo.study.comparison import comparison_markdown, comparison_table, recommendations
+from vleo.runtime.adapter import setup
+from vleo.study.paper_comparison import comparison_markdown, comparison_table, recommendations
 from vleo.study.tables import html_page, to_markdown, write_text
 
 log = setup(snakemake)

@@ -1,9 +1,9 @@
 """Adapter: results/benchmarks/**/*.tsv -> runtimes.csv/.html (wall and CPU time per step)."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
-from vleo.study.adapter import setup
+from vleo.runtime.adapter import setup
 from vleo.study.tables import runtime_table, write_table
 
 log = setup(snakemake)

@@ -1,7 +1,7 @@
 """Adapter: meshes + atmosphere + DSMC moment checks -> results/tables/stability.{csv,md}, the DSMC check
 and roll-orientation tables, the C_m(chi) curves and figure."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
 import time
@@ -9,8 +9,8 @@ import time
 from vleo.io import atomic_path, read_json
 from vleo.physics.atmosphere import Atmosphere
 from vleo.plots.stability import plot_cm_families
-from vleo.study.adapter import setup
-from vleo.study.stability import BodyCase, markdown, roll_table, stability_table
+from vleo.runtime.adapter import setup
+from vleo.study.stability_table import BodyCase, markdown, roll_table, stability_table
 
 log = setup(snakemake)
 t0 = time.perf_counter()

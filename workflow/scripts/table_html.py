@@ -1,13 +1,13 @@
 """Adapter: CSV tables -> their HTML pages (params.titles: output name -> (title, note))."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
 from pathlib import Path
 
 import pandas as pd
 
-from vleo.study.adapter import setup
+from vleo.runtime.adapter import setup
 from vleo.study.tables import html_page, write_text
 
 log = setup(snakemake)

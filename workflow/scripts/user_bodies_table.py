@@ -1,6 +1,6 @@
 """Adapter: all_cases.csv + the user bodies' mesh facts -> user_bodies.csv|md and user_bodies.png."""
 
-import vleo.study.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
+import vleo.runtime.warm_start  # noqa: F401 (first: runs the job in the workflow's warm process, docs/speed.md)
 
 # isort: split
 from pathlib import Path
@@ -9,9 +9,9 @@ import pandas as pd
 
 from vleo.io import read_json
 from vleo.plots.user_bodies import plot_user_bodies
-from vleo.study.adapter import setup
+from vleo.runtime.adapter import setup
 from vleo.study.tables import write_table
-from vleo.study.user_tables import user_bodies_table
+from vleo.study.user_bodies_table import user_bodies_table
 
 log = setup(snakemake)
 df = pd.read_csv(snakemake.input.all_cases, keep_default_na=True)

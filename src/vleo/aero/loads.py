@@ -232,9 +232,8 @@ def panel_loads(mesh, atm: Atmosphere, surface: Surface | CllSurface, aoa_deg: f
             am.normals, am.areas, lit, centres, u, ref, rot, atm, surface, table)
     else:
         # vleo.physics.sentman flies along flow_direction(aoa) only: the body turned so the free stream is +x (the
-        # models are isotropic about n); its "maxwell" is Sentman's mix, the model "sentman" here
-        sentman_model = "maxwell" if model == "sentman" else model
-        forces = panel_forces(am.normals @ rot.T, am.areas * lit, atm, surface, 0.0, sentman_model) @ rot
+        # models are isotropic about n)
+        forces = panel_forces(am.normals @ rot.T, am.areas * lit, atm, surface, 0.0, model) @ rot
         forces, pressure, shear, force, moment, heat = panel_totals(am.normals, am.areas, forces, centres, ref)
     return AeroLoads(model=model, aoa_deg=float(aoa_deg), sideslip_deg=float(sideslip_deg), force_N=force,
                      moment_Nm=moment, ref_point_m=ref, drag_N=float(force @ u),

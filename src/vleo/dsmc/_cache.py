@@ -30,7 +30,7 @@ _STAMP = _CACHE / "kernels.sha256"
 # every module whose code a cached kernel compiles in (njit functions, intrinsics, the records' field types),
 # relative to the vleo package
 _KERNELS = ("rng.py", "walls/maxwell_kernel.py", "walls/cll_kernel.py", "walls/kernel.py", "walls/law.py",
-            "walls/maxwell.py", "walls/cll.py", "dsmc/records.py", "dsmc/simd.py", "dsmc/claim.py", "dsmc/bvh.py",
+            "walls/maxwell.py", "walls/cll.py", "dsmc/kernel_records.py", "dsmc/simd.py", "dsmc/claim.py", "dsmc/bvh.py",
             "dsmc/injection.py", "dsmc/trace.py", "dsmc/bench.py")
 # the caches of the kernels that inline code of other files: the DSMC's, and the wall laws' dispatch (reemit)
 _CACHED_DIRS = ("dsmc", "walls")
@@ -106,7 +106,7 @@ def apply_cache_policy(*modules) -> None:
 def load_cached_kernels(*modules) -> int:
     """Load every kernel of `modules` that numba's disk cache holds for this machine, without running it
     (`Dispatcher.compile` of each cached signature: numba's own cache lookup). For the workflow's warm
-    process (vleo.study.warm_process): its forked DSMC jobs then start with the machine code in memory
+    process (vleo.runtime.warm_process): its forked DSMC jobs then start with the machine code in memory
     (~0.2 s CPU per job otherwise). Nothing runs, so no thread pool starts before the fork. Returns the
     number of overloads loaded; a kernel that cannot be loaded is left to the job. Kernels compiled with
     `parallel=True` are left out: loading one starts numba's threading layer (OpenMP here), and a fork of a

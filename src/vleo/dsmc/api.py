@@ -21,8 +21,7 @@ from vleo.dsmc import variance as vr_mod
 from vleo.dsmc.bvh import Bvh, build_bvh
 from vleo.dsmc.field import FlowField
 from vleo.dsmc.injection import InjectionBox, allocate, face_fluxes
-from vleo.dsmc.options import Attitude, Outputs, Sampling, options_from_keywords
-from vleo.dsmc.records import (
+from vleo.dsmc.kernel_records import (
     NO_FIRST_FLIGHTS,
     NO_FIRST_HITS,
     FieldTally,
@@ -34,6 +33,7 @@ from vleo.dsmc.records import (
     Wall,
     Work,
 )
+from vleo.dsmc.options import Attitude, Outputs, Sampling, options_from_keywords
 from vleo.dsmc.tally import DragProfile, SurfaceTally, slice_areas
 from vleo.dsmc.trace import (
     N_FIELD,

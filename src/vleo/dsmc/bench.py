@@ -18,7 +18,7 @@ from vleo.dsmc.api import blas_on_one_thread, run_dsmc
 from vleo.dsmc.bvh import build_bvh, cast_rays
 from vleo.dsmc.claim import claim_next, new_counter
 from vleo.dsmc.injection import InjectionBox, allocate, face_fluxes, inject_particle
-from vleo.dsmc.records import Injection
+from vleo.dsmc.kernel_records import Injection
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.frames import flow_direction
 from vleo.rng import stream_key

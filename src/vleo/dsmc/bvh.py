@@ -9,7 +9,7 @@ import numpy as np
 from numba import njit
 
 from vleo.dsmc import simd
-from vleo.dsmc.records import BvhArrays
+from vleo.dsmc.kernel_records import BvhArrays
 
 LEAF_SIZE = 4  # a node with more triangles than this is split if the SAH says a split pays ...
 MAX_LEAF = 12  # ... and always above this many

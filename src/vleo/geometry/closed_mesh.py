@@ -16,7 +16,7 @@ Bit-identity with the trimesh route (`vleo.geometry.mesh_io.load_mesh`: `trimesh
   properties", with the body first shifted to its sampled bounding-box centre);
 - closedness and winding: every edge shared by exactly two faces, in opposite directions.
 benchmarks/identity/mesh_equality.py checks all of this against trimesh on every mesh of a study run;
-tests/test_dsmc_closed_mesh.py on a set built in the test. Other formats (ASCII STL, OBJ, PLY, ...) keep
+tests/geometry/test_closed_mesh.py on a set built in the test. Other formats (ASCII STL, OBJ, PLY, ...) keep
 the trimesh route (`vleo.geometry.mesh_io.read_dsmc_mesh` falls back to it)."""
 
 from __future__ import annotations

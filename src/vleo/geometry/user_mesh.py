@@ -338,7 +338,7 @@ def normalise(spec: UserBodySpec, path=None):
     return out, transform, notes
 
 
-def preflight(specs: list[UserBodySpec], skip_missing=()) -> list[str]:
+def check_user_bodies(specs: list[UserBodySpec], skip_missing=()) -> list[str]:
     """Every check of every user body, for DAG construction (`snakemake -n`): raises VleoInputError on the
     first bad body, returns the notes and warnings (repairs, unit guesses, fine meshes). Files listed in
     `skip_missing` that do not exist yet (made by a rule of the workflow) are checked by their mesh job."""

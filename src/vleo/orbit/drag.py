@@ -71,7 +71,7 @@ class SentmanMesh:
 
     mesh: object
     surface: object  # vleo.walls.Surface
-    model: str = "maxwell"
+    model: str = "sentman"
     aoa_deg: float = 0.0
     varies: bool = field(default=True, init=False)
 
@@ -80,8 +80,8 @@ class SentmanMesh:
             import trimesh
 
             object.__setattr__(self, "mesh", trimesh.Trimesh(*(np.asarray(a) for a in self.mesh), process=False))
-        if self.model not in ("maxwell", "appendix_b"):
-            raise VleoInputError(f"unknown Sentman model {self.model!r} (use 'maxwell' or 'appendix_b')")
+        if self.model not in ("sentman", "appendix_b"):
+            raise VleoInputError(f"unknown Sentman model {self.model!r} (use 'sentman' or 'appendix_b')")
 
     def cda_m2(self, atm: Atmosphere) -> float:
         from vleo.physics.sentman import mesh_forces
@@ -160,7 +160,7 @@ def scaled(model: DragModel, factor: float) -> Scaled:
 
 
 def dsmc_scaled_panel(mesh, surface, dsmc_cda_m2: float, reference_atm: Atmosphere | None = None,
-                      model: str = "maxwell") -> Scaled:
+                      model: str = "sentman") -> Scaled:
     """Panel model scaled so that it equals the DSMC C_D A_ref at the study free stream (default: the
     paper's 350 km Table 3), for non-convex bodies whose panel drag misses shadowing and re-reflections."""
     panel = SentmanMesh(mesh, surface, model)

@@ -40,7 +40,7 @@ def _panel_model(mesh, surface, panel, sentman_model):
     return SentmanMesh(mesh, surface, sentman_model)
 
 
-def load_body(path, alpha_t=None, g=None, panel_mesh=None, sentman_model: str = "maxwell", panel: str = "aero",
+def load_body(path, alpha_t=None, g=None, panel_mesh=None, sentman_model: str = "sentman", panel: str = "aero",
               reference_atm=None):
     """(DragModel, meta) from a `vleo dsmc` RESULT.json or a closed mesh (metres, flow along +x).
 

@@ -9,7 +9,7 @@ scipy evaluates real erf with Cephes' rational approximations (S. L. Moshier, nd
 x T(x^2)/U(x^2) for |x| <= 1, else 1 - erfc(|x|), with erfc(x) = exp(-x^2) P(x)/Q(x) below 8 and
 exp(-x^2) R(x)/S(x) above. The published coefficients are below; each polynomial is evaluated by
 Horner's rule in Cephes' order (`polevl`, and `p1evl` for a leading coefficient of 1), and exp is the
-C library's, as in scipy, so the roundings are the same. tests/test_erf.py compares against scipy
+C library's, as in scipy, so the roundings are the same. tests/physics/test_erf.py compares against scipy
 on ~10^6 arguments across all branches and asserts equal bits."""
 
 from __future__ import annotations

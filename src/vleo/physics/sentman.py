@@ -43,8 +43,9 @@ def panel_forces(normals_out, areas, atm: Atmosphere, surface, aoa_deg: float = 
 
     model = "appendix_b": sigma, sigma' per panel and species from alpha_T, g (paper Appendix B, as the
             paper's optimiser does).
-    model = "maxwell": a fraction g re-emitted diffusely at the wall temperature (sigma = sigma' = 1),
-            the rest specular (sigma = sigma' = 0); exact for PICLas' wall model when alpha_T = 1.
+    model = "sentman": Sentman's mix, a fraction g re-emitted diffusely at the wall temperature
+            (sigma = sigma' = 1), the rest specular (sigma = sigma' = 0); exact for PICLas' Maxwell wall
+            (vleo.walls.maxwell) when alpha_T = 1. ("maxwell" is that wall, for every alpha_T: vleo.aero.)
     """
     normals_out = np.asarray(normals_out, dtype=float)
     areas = np.asarray(areas, dtype=float)
@@ -58,12 +59,12 @@ def panel_forces(normals_out, areas, atm: Atmosphere, surface, aoa_deg: float = 
         if model == "appendix_b":
             sig, sig_p = momentum_accommodation(surface.alpha_t, surface.g, gamma, eps, s_k, tw_ti)
             c = sentman_coefficient_vector(n_in, u, s_k, sig, sig_p, tw_ti)
-        elif model == "maxwell":
+        elif model == "sentman":
             c_d = sentman_coefficient_vector(n_in, u, s_k, 1.0, 1.0, tw_ti)
             c_s = sentman_coefficient_vector(n_in, u, s_k, 0.0, 0.0, tw_ti)
             c = surface.g * c_d + (1.0 - surface.g) * c_s
         else:
-            raise VleoInputError(f"unknown Sentman model {model!r} (use 'appendix_b' or 'maxwell')")
+            raise VleoInputError(f"unknown Sentman model {model!r} (use 'appendix_b' or 'sentman')")
         total += q_k * areas[:, None] * c
     return total
 

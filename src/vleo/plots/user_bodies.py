@@ -11,7 +11,7 @@ from vleo.io import atomic_path
 
 
 def plot_user_bodies(table: pd.DataFrame, all_cases: pd.DataFrame, path, title: str = "User bodies") -> None:
-    """table: vleo.study.user_tables.user_bodies_table; all_cases for the comparison bodies' error bars."""
+    """table: vleo.study.user_bodies_table.user_bodies_table; all_cases for the comparison bodies' error bars."""
     aligned = table[np.isclose(table["aoa_deg"].astype(float), 0.0)]
     surfaces = sorted(aligned["alpha_t=g"].unique(), reverse=True)
     series = [(lab, aligned[aligned["label"] == lab]) for lab in aligned["label"].unique()]

@@ -6,10 +6,10 @@ import numpy as np
 import pandas as pd
 
 from vleo import paper
-from vleo.study.grid import BASELINE, PAPER_OBJECTIVE, fmt_surface, optimised_body
 
-# the per-case records live in vleo.study.records (no pandas: the lifetime step imports only that)
-from vleo.study.records import CONTRACT_COLUMNS, EXTRA_COLUMNS, case_record, write_case_record  # noqa: F401
+# the per-case records live in vleo.study.case_rows (no pandas: the lifetime step imports only that)
+from vleo.study.case_rows import CONTRACT_COLUMNS, EXTRA_COLUMNS, case_record, write_case_record  # noqa: F401
+from vleo.study.grid import BASELINE, PAPER_OBJECTIVE, fmt_surface, optimised_body
 
 
 def _is_baseline(df: pd.DataFrame) -> pd.Series:

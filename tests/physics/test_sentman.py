@@ -51,18 +51,18 @@ def test_flat_plate_matches_schaaf_chambre(theta_deg, sig, sig_p):
     assert c @ u == pytest.approx(cp * np.sin(th) + ct * np.cos(th), rel=1e-10)
 
 
-def test_maxwell_model_is_linear_in_g():
+def test_sentman_mix_is_linear_in_g():
     atm = Atmosphere.paper_350km()
     mesh = _sphere(3)
-    f = [panel_forces(mesh.face_normals, mesh.area_faces, atm, Surface(1.0, g), model="maxwell").sum(0) for g in (0.0, 0.4, 1.0)]
+    f = [panel_forces(mesh.face_normals, mesh.area_faces, atm, Surface(1.0, g), model="sentman").sum(0) for g in (0.0, 0.4, 1.0)]
     np.testing.assert_allclose(f[1], 0.6 * f[0] + 0.4 * f[2], rtol=0, atol=1e-12 * abs(f[2][0]))
 
 
-def test_appendix_b_equals_maxwell_at_full_accommodation():
+def test_appendix_b_equals_the_sentman_mix_at_full_accommodation():
     atm = Atmosphere.paper_350km()
     mesh = _sphere(3)
     a = mesh_forces(mesh, atm, Surface(1.0, 1.0), model="appendix_b")["drag_N"]
-    b = mesh_forces(mesh, atm, Surface(1.0, 1.0), model="maxwell")["drag_N"]
+    b = mesh_forces(mesh, atm, Surface(1.0, 1.0), model="sentman")["drag_N"]
     assert a == pytest.approx(b, rel=1e-12)
 
 

@@ -9,7 +9,7 @@ from snakemake.utils import validate
 
 from vleo.study.grid import BASELINE, parse_body, study_cases
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 SCHEMA = str(ROOT / "workflow/schemas/config.schema.yaml")
 
 
@@ -64,7 +64,7 @@ def test_grid_counts_match_paper_design():
 
 
 def test_one_adapter_convention():
-    """Every script is the adapter of one rule and logs through vleo.study.adapter.setup; only the DSMC
+    """Every script is the adapter of one rule and logs through vleo.runtime.adapter.setup; only the DSMC
     steps set numba threads; no script parses wildcards out of paths or picks a matplotlib backend."""
     import re
 
@@ -107,8 +107,8 @@ DRY_RUN_STOPS = [
 @pytest.mark.parametrize("override, needle", DRY_RUN_STOPS)
 def test_values_that_would_fail_later_are_named_by_the_cross_checks(override, needle):
     """What the Snakefile does before any job, in-process: the configfiles merged in order (config.yaml,
-    test.yaml, the override), validate() (defaults filled), then the cross-checks of preflight()."""
-    from vleo.study.config_check import check_config
+    test.yaml, the override), validate() (defaults filled), then the cross-checks of check_before_run()."""
+    from vleo.runtime.config_check import check_config
 
     cfg = _config()
     for layer in (yaml.safe_load((ROOT / "config/test.yaml").read_text()), yaml.safe_load(override)):
@@ -138,7 +138,7 @@ def test_dry_run_stops_on_values_that_would_fail_later(tmp_path, override, needl
 
 
 def test_cross_checks_accept_the_shipped_configs():
-    from vleo.study.config_check import check_config
+    from vleo.runtime.config_check import check_config
 
     full = _config()
     validate(full, SCHEMA)
@@ -158,7 +158,7 @@ def test_cross_checks_accept_the_shipped_configs():
     (("atmosphere", "msis"), {"f107": 1e6}, "atmosphere.msis.f107"),
 ])
 def test_cross_checks_name_the_key(path, value, needle):
-    from vleo.study.config_check import check_config
+    from vleo.runtime.config_check import check_config
 
     cfg = copy.deepcopy(_config())
     node = cfg

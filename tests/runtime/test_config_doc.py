@@ -5,9 +5,9 @@ import pytest
 import yaml
 
 from vleo import paper
-from vleo.study import config_doc
+from vleo.runtime import config_doc
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture(scope="module")
@@ -28,7 +28,7 @@ def _flatten(cfg: dict, documented: set, prefix: str = "") -> dict:
 
 def test_readme_is_generated_from_the_schema(schema):
     assert (ROOT / "config/README.md").read_text() == config_doc.render(schema), (
-        "config/README.md is out of date: run `python -m vleo.study.config_doc`")
+        "config/README.md is out of date: run `python -m vleo.runtime.config_doc`")
 
 
 def test_every_key_has_a_default_and_a_description(schema):

@@ -39,7 +39,7 @@ def test_sphere_drag_matches_closed_form_and_sentman(sphere, species, g):
     # the faceted sphere: the closed form on the sphere of the same frontal area (faceting ~ 1e-3)
     a_front = projected_area(sphere, [1.0, 0.0, 0.0])
     exact = closed_form_drag(atm, surface, a_front)
-    panel = mesh_forces(sphere, atm, surface, model="maxwell")["drag_N"]
+    panel = mesh_forces(sphere, atm, surface, model="sentman")["drag_N"]
     assert res.drag_stderr_N < 1e-3 * res.drag_N  # the test below is then a 0.3 % test
     assert abs(res.drag_N - exact) < 3e-3 * exact
     assert abs(res.drag_N - panel) < 4.0 * res.drag_stderr_N  # Sentman is exact for convex bodies

@@ -9,7 +9,7 @@ How:
 - `snakemake` on the local executor starts the server in its `onstart` hook (Snakefile; never for a cluster
   executor or a job on a cluster node, whose work must run inside its own allocation) and tells the jobs where
   it listens through the environment variable VLEO_WARM_SOCKET. `VLEO_WARM_PROCESS=0` turns it off.
-- Each adapter in workflow/scripts starts with `import vleo.study.warm_start` (its only work: `delegate()`).
+- Each adapter in workflow/scripts starts with `import vleo.runtime.warm_start` (its only work: `delegate()`).
   Run by Snakemake, the adapter is a temporary script (Snakemake's preamble + the adapter); `delegate` sends
   that script's path, the job's working directory, environment and standard streams (as file descriptors) to
   the server and waits. The server forks; the child takes over the streams, the directory and the
@@ -23,7 +23,7 @@ How:
   user; the server refuses to listen anywhere else), and each connection's peer credentials (SO_PEERCRED) must
   name the server's own user, else it is closed before a byte is read. Anyone who could connect could otherwise
   run any script as the workflow's user.
-- The numbers are the same either way (same code, same inputs, explicit seeds): tests/test_warm_process.py.
+- The numbers are the same either way (same code, same inputs, explicit seeds): tests/runtime/test_warm_process.py.
   Snakemake's benchmark files then measure the job's waiting client, not the forked child: their wall time
   `s` is right, their CPU time and memory are not (docs/speed.md).
 """
@@ -90,7 +90,7 @@ def _recv_msg(sock: socket.socket, fds: list | None = None):
 
 def delegate() -> None:
     """Run this Snakemake job in the warm process and exit with its status; return (and run here) when
-    there is none. Called by `import vleo.study.warm_start`, the first line of every workflow adapter."""
+    there is none. Called by `import vleo.runtime.warm_start`, the first line of every workflow adapter."""
     if os.environ.get(CHILD_ENV) or os.environ.get(SWITCH_ENV, "1") == "0":
         return
     path = os.environ.get(SOCKET_ENV)
@@ -351,7 +351,7 @@ def start(workflow, socket_path: str) -> None:
         os.makedirs(base, exist_ok=True)
     private = tempfile.mkdtemp(prefix="vleo-warm-", dir=base)
     socket_path = os.path.join(private, name)
-    proc = subprocess.Popen([sys.executable, "-m", "vleo.study.warm_process", socket_path, str(os.getpid())],
+    proc = subprocess.Popen([sys.executable, "-m", "vleo.runtime.warm_process", socket_path, str(os.getpid())],
                             stdin=subprocess.DEVNULL, start_new_session=True)
     os.environ[SOCKET_ENV] = socket_path
     _STARTED.append((proc, socket_path))

@@ -15,8 +15,8 @@ def setup(snakemake, numba: bool = False) -> logging.Logger:
     logging.basicConfig(filename=snakemake.log[0], level=logging.INFO,
                         format="%(asctime)s %(levelname)s %(message)s", force=True)
     log = logging.getLogger(snakemake.rule)
-    if os.environ.get("VLEO_WARM_CHILD"):  # vleo.study.warm_process.CHILD_ENV (not imported: it is not needed here)
-        log.info("running in a fork of the workflow's warm process (vleo.study.warm_process)")
+    if os.environ.get("VLEO_WARM_CHILD"):  # vleo.runtime.warm_process.CHILD_ENV (not imported: it is not needed here)
+        log.info("running in a fork of the workflow's warm process (vleo.runtime.warm_process)")
     if numba:
         log.info("numba threads: %d", rule_threads(snakemake))
     return log

@@ -205,9 +205,9 @@ def test_config_check_refuses_one_seed_and_too_few_particles():
 
     import yaml
 
-    from vleo.study.config_check import _appendage_errors
+    from vleo.runtime.config_check import _appendage_errors
 
-    app_cfg = yaml.safe_load((Path(__file__).parents[1] / "config" / "config.yaml").read_text())["appendages"]
+    app_cfg = yaml.safe_load((Path(__file__).parents[2] / "config" / "config.yaml").read_text())["appendages"]
     assert _appendage_errors(app_cfg, 32, 0.5) == []
     errors = _appendage_errors(dict(app_cfg, seeds=1), 32, 0.5)
     assert len(errors) == 1 and "appendages.seeds = 1" in errors[0]

@@ -131,7 +131,7 @@ def test_figures_and_fields_written(workdir):
 
 
 def test_stability_table(workdir):
-    from vleo.study.stability import dsmc_check_cases, stability_cases
+    from vleo.study.stability_table import dsmc_check_cases, stability_cases
 
     cfg = _merged_config()
     tables = workdir / "results/tables"
@@ -188,7 +188,7 @@ def test_appendages_table_has_every_case_with_error_bars(workdir):
     meta = pd.read_json(workdir / "results/meshes/app-two-wing-c0.json", typ="series")
     assert len(meta["face_part"]) == meta["n_faces"] and meta["part_names"] == ["body", "wing0", "wing1"]
 def test_decay_lifetimes_every_body_and_scenario(workdir):
-    from vleo.study.decay import decay_cases
+    from vleo.study.decay_lifetimes import decay_cases
 
     cfg = _merged_config()
     dec = cfg["lifetime"]["decay"]
@@ -262,7 +262,7 @@ def test_one_case_record_builds_alone_and_is_the_all_cases_row(workdir, tmp_path
 
 
 def test_jobs_forked_from_the_warm_process_write_what_their_own_processes_write(workdir, tmp_path):
-    """The shared study ran its jobs forked from the workflow's warm process (vleo.study.warm_process; each
+    """The shared study ran its jobs forked from the workflow's warm process (vleo.runtime.warm_process; each
     forked job's log says so). The same jobs, each in its own interpreter (VLEO_WARM_PROCESS=0), write the same
     files: the same bytes, and for the DSMC JSON the same values except the timings."""
     logs = [p.read_text() for p in (workdir / "results/logs").rglob("*.log")]

@@ -4,7 +4,7 @@ import pytest
 
 from vleo.physics.lifetime import lifetime_days
 from vleo.study import aggregate as agg
-from vleo.study.comparison import comparison_table, recommendations
+from vleo.study.paper_comparison import comparison_table, recommendations
 
 A_REF = 8.0e-3
 MESH = {"volume_m3": 4e-3, "length_m": 0.5}

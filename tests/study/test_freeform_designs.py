@@ -1,14 +1,14 @@
-"""freeform_designs table (vleo.study.freeform_table): which rows it compares, and that its Δt_L, gains and
+"""freeform_designs table (vleo.study.freeform_designs): which rows it compares, and that its Δt_L, gains and
 error bars follow from the lifetime records exactly as all_cases.csv's do."""
 
 import numpy as np
 import pytest
 
+from vleo.runtime.config_check import check_config, payload_fit_errors
 from vleo.study.aggregate import all_cases_table
-from vleo.study.config_check import check_config, payload_fit_errors
-from vleo.study.freeform_table import freeform_designs_table, payload_text, select_cases, verdict
+from vleo.study.case_rows import case_record
+from vleo.study.freeform_designs import freeform_designs_table, payload_text, select_cases, verdict
 from vleo.study.grid import freeform_body, freeform_cases, parse_body
-from vleo.study.records import case_record
 
 MESH = {"volume_m3": 4e-3, "length_m": 0.5}
 

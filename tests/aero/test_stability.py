@@ -1,4 +1,4 @@
-"""Static attitude stability (vleo.aero.stability, vleo.study.stability, `vleo stability`): the sign of a
+"""Static attitude stability (vleo.aero.stability, vleo.study.stability_table, `vleo stability`): the sign of a
 restoring moment, symmetry, r x F, panel vs DSMC moments, bad input."""
 
 import json
@@ -234,7 +234,7 @@ def test_cli(tmp_path, capsys):
 
 
 def test_study_table_rows_and_recommendation(tmp_path, table):
-    from vleo.study.stability import BodyCase, markdown, recommendation, roll_table, stability_table
+    from vleo.study.stability_table import BodyCase, markdown, recommendation, roll_table, stability_table
 
     meshes = {"reference": reference_body()[0], "opt-c-t0-s0.95": box((0.5, 0.09, 0.09))}
     metas = {}

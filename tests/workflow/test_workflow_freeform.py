@@ -11,7 +11,7 @@ import pytest
 import trimesh
 from workflow_study import SNAKEMAKE, copy_study
 
-from vleo.study.freeform_table import ROLES
+from vleo.study.freeform_designs import ROLES
 
 # config/test.yaml's free-form block: bodies at a diffuse and a fully specular surface, each holding this payload
 # box, and a two-level resolution study per symmetry (the test's grid around them is the study's reduced grid).
@@ -113,7 +113,7 @@ def test_resolution_level_of_the_main_design_is_the_main_design(workdir):
     assert row["n_faces"] == design["metrics"]["n_faces"] and row["starts"] == len(design["starts"])
 
 
-# (a negative size and a payload longer than L: tests/test_fuzz_inputs.py, tests/test_freeform_table.py)
+# (a negative size and a payload longer than L: tests/commands/test_fuzz_inputs.py, tests/study/test_freeform_designs.py)
 @pytest.mark.parametrize("override, needle, code", [
     ("freeform: {payload: {box: [0.45, 0.12, 0.12]}}", "freeform.payload.box = [0.45, 0.12, 0.12] does not fit", 2),
     ("freeform: {symmetry: hexagonal}", "hexagonal", None),  # the schema (Snakemake's own exit code, 1)

@@ -373,7 +373,7 @@ def test_stale_lock_of_a_dead_owner_is_reclaimed(tmp_path, monkeypatch):
     import subprocess
     import sys
 
-    from vleo.study import locks
+    from vleo.runtime import locks
 
     (tmp_path / ".snakemake/locks").mkdir(parents=True)
     (tmp_path / ".snakemake/locks/0.input.lock").write_text("x\n")

@@ -3,8 +3,8 @@
 far from the cause): non-finite numbers, surfaces the file names cannot represent, empty grid lists,
 particle budgets that contradict each other, an MSIS date that does not parse.
 
-`preflight(config, workflow)` also reclaims a Snakemake lock whose owner process is gone (see
-`vleo.study.locks`)."""
+`check_before_run(config, workflow)` also reclaims a Snakemake lock whose owner process is gone (see
+`vleo.runtime.locks`)."""
 
 from __future__ import annotations
 
@@ -149,7 +149,7 @@ def raise_for_config(config: dict) -> None:
         raise ConfigError("invalid config:\n  " + "\n  ".join(errors))
 
 
-def preflight(config: dict, workflow=None) -> None:
+def check_before_run(config: dict, workflow=None) -> None:
     """The Snakefile's one call after validate(): config cross-checks, then stale-lock recovery. A config that
     cannot run stops Snakemake with exit code 2 (the project's code for bad input) and the messages, before any
     job (`snakemake -n` included)."""
@@ -160,7 +160,7 @@ def preflight(config: dict, workflow=None) -> None:
         print("vleo: invalid config:\n  " + "\n  ".join(errors), file=sys.stderr)
         raise SystemExit(2)
     if workflow is not None:
-        from vleo.study.locks import reclaim_stale_lock
+        from vleo.runtime.locks import reclaim_stale_lock
 
         reclaim_stale_lock(workflow)
 

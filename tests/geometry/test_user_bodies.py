@@ -22,12 +22,19 @@ from vleo.geometry.build import reference_body
 from vleo.geometry.examples import cubesat_3u
 from vleo.geometry.mesh_io import load_mesh
 from vleo.geometry.meshinfo import write_body
-from vleo.geometry.user_mesh import AXIS_TURNS, fine_mesh_warning, normalise, parse_custom_bodies, preflight, user_body
+from vleo.geometry.user_mesh import (
+    AXIS_TURNS,
+    check_user_bodies,
+    fine_mesh_warning,
+    normalise,
+    parse_custom_bodies,
+    user_body,
+)
 from vleo.physics.atmosphere import Atmosphere
 from vleo.study.grid import parse_body, study_cases
 from vleo.walls import Surface
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 SEED = 20240601
 N = 8000
@@ -220,7 +227,7 @@ def test_config_checks(tmp_path):
     cases = [c for c in study_cases(grid, None, {"sat": {"mesh": "x.stl"}}) if c.group == "user"]
     assert [(c.body, c.alpha_t, c.aoa_deg) for c in cases] == [("user-sat", 0.95, 0.0), ("user-sat", 0.65, 0.0),
                                                                ("user-sat", 0.95, 4.0)]
-    assert preflight([], ()) == []
+    assert check_user_bodies([], ()) == []
 
 
 def test_cubesat_example_is_a_clean_body():

@@ -1,14 +1,19 @@
-"""`vleo lifetime`: orbit decay from a start altitude to re-entry through NRLMSISE-00 under a solar scenario."""
+"""`vleo decay`: orbit decay from a start altitude to re-entry through NRLMSISE-00 under a solar scenario.
+
+`vleo lifetime` is the same command under its former name, kept for one release (a note on stderr says so); the
+paper's closed-form lifetime, Eq. (4), is `vleo.physics.lifetime`, which the study's tables use."""
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 from vleo.io import atomic_path, write_json
 
 
 def add_parser(sub):
-    p = sub.add_parser("lifetime", help="orbit decay lifetime through NRLMSISE-00 and the solar cycle")
+    p = sub.add_parser("decay", aliases=["lifetime"],
+                       help="orbit decay to re-entry through NRLMSISE-00 and the solar cycle (alias: lifetime)")
     p.add_argument("--mass", type=float, required=True, help="spacecraft mass, kg")
     p.add_argument("--body", required=True,
                    help="RESULT.json of `vleo dsmc` (constant C_D A) or a mesh STL/OBJ/PLY (panel model)")
@@ -19,8 +24,9 @@ def add_parser(sub):
                         "free stream of --atmosphere (default: the paper's 350 km Table 3)")
     p.add_argument("--panel", default="aero", choices=["aero", "sentman"],
                    help="panel model of mesh bodies: aero (exact model of the DSMC's wall, default) or sentman")
-    p.add_argument("--sentman-model", default="maxwell", choices=["maxwell", "appendix_b"],
-                   help="with --panel sentman")
+    p.add_argument("--sentman-model", default="sentman", choices=["sentman", "appendix_b", "maxwell"],
+                   help="with --panel sentman: sentman (Sentman's diffuse/specular mix, default) or appendix_b "
+                        "(the paper's sigma, sigma'); maxwell: the former name of sentman, kept for one release")
     p.add_argument("--atmosphere", default=None,
                    help="ATM.json (results/atmosphere.json) at which --panel-mesh is scaled to the DSMC")
     p.add_argument("--start-km", type=float, default=350.0)
@@ -36,6 +42,12 @@ def add_parser(sub):
 
 
 def run(args) -> int:
+    if args.sentman_model == "maxwell":  # "maxwell" names the DSMC's wall everywhere else
+        print("vleo decay: note: --sentman-model maxwell is now --sentman-model sentman", file=sys.stderr)
+        args.sentman_model = "sentman"
+    if args.command == "lifetime":
+        print("vleo lifetime: note: the command is now `vleo decay`; `lifetime` stays as an alias for one release",
+              file=sys.stderr)
     from vleo.orbit.decay import decay
     from vleo.orbit.table import load_body
     from vleo.plots.orbit import plot_decay

@@ -31,7 +31,7 @@ def test_convex_body_matches_sentman_panel_integral(name, make, g, aoa):
     atm = Atmosphere.paper_350km()
     surface = Surface(alpha_t=1.0, g=g)
     res = run_dsmc(mesh, atm, surface, 600_000, seed=11, aoa_deg=aoa, threads=1)
-    ref = mesh_forces(mesh, atm, surface, aoa_deg=aoa, model="maxwell")
+    ref = mesh_forces(mesh, atm, surface, aoa_deg=aoa, model="sentman")
     assert res.drag_stderr_N < 3e-3 * res.drag_N
     assert abs(res.drag_N - ref["drag_N"]) < 4.0 * res.drag_stderr_N
     assert abs(res.lift_N - ref["lift_N"]) < 4.0 * res.lift_stderr_N + 1e-3 * abs(ref["lift_N"])

@@ -1,4 +1,4 @@
-"""vleo.study.warm_process: a job forked from the warm process behaves as the same script run on its own:
+"""vleo.runtime.warm_process: a job forked from the warm process behaves as the same script run on its own:
 same exit status, streams, working directory and environment; errors and kills reach the job; no server
 means the job runs in its own process. (The workflow's outputs with and without it: test_workflow_e2e.)"""
 
@@ -14,10 +14,10 @@ from pathlib import Path
 
 import pytest
 
-from vleo.study import warm_process
-from vleo.study.warm_process import CHILD_ENV, SOCKET_ENV, wait_ready
+from vleo.runtime import warm_process
+from vleo.runtime.warm_process import CHILD_ENV, SOCKET_ENV, wait_ready
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 PRELOAD_FOR_TEST = "numpy"  # the server's preload list is a parameter; the mechanism does not depend on it
 
 
@@ -34,7 +34,7 @@ def server(tmp_path_factory):
 
 
 def _start_server(sock, owner_uid=None, umask=None, **popen):
-    code = (f"import os, vleo.study.warm_process as w; {'' if umask is None else f'os.umask({umask}); '}"
+    code = (f"import os, vleo.runtime.warm_process as w; {'' if umask is None else f'os.umask({umask}); '}"
             f"w.serve({str(sock)!r}, {os.getpid()}, modules=({PRELOAD_FOR_TEST!r},), owner_uid={owner_uid!r})")
     env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(ROOT / "src"), os.environ.get("PYTHONPATH", "")]))
     return str(sock), subprocess.Popen([sys.executable, "-c", code], env=env, **popen)
@@ -42,9 +42,9 @@ def _start_server(sock, owner_uid=None, umask=None, **popen):
 
 def _job(tmp_path, body: str) -> Path:
     """A script shaped like Snakemake's: its preamble defines `snakemake` and `__real_file__`, then the adapter,
-    whose first line is `import vleo.study.warm_start`."""
+    whose first line is `import vleo.runtime.warm_start`."""
     script = tmp_path / "job.py"
-    script.write_text("__real_file__ = __file__\nsnakemake = object()\nimport vleo.study.warm_start\n"
+    script.write_text("__real_file__ = __file__\nsnakemake = object()\nimport vleo.runtime.warm_start\n"
                       + textwrap.dedent(body))
     return script
 

@@ -1,8 +1,8 @@
-"""vleo.study.decay: reference convention, ranking across scenarios (synthetic lifetimes, no decay run)."""
+"""vleo.study.decay_lifetimes: reference convention, ranking across scenarios (synthetic lifetimes, no decay run)."""
 import numpy as np
 import pandas as pd
 
-from vleo.study.decay import best_per_surface, decay_cases, ranking, ranking_markdown
+from vleo.study.decay_lifetimes import best_per_surface, decay_cases, ranking, ranking_markdown
 from vleo.study.grid import study_cases
 
 
@@ -53,7 +53,7 @@ def test_scenario_jobs_give_the_one_process_table_exactly(tmp_path):
     from vleo.geometry.build import reference_body
     from vleo.orbit import msis
     from vleo.physics.atmosphere import Atmosphere
-    from vleo.study.decay import (
+    from vleo.study.decay_lifetimes import (
         decay_models,
         decay_study,
         decay_table,
@@ -105,7 +105,7 @@ def test_decay_panels_at_another_wall_temperature_are_refused(tmp_path):
     from vleo.errors import VleoInputError
     from vleo.geometry.build import reference_body
     from vleo.physics.atmosphere import Atmosphere
-    from vleo.study.decay import decay_models, read_panels, write_panels
+    from vleo.study.decay_lifetimes import decay_models, read_panels, write_panels
 
     stl = tmp_path / "reference.stl"
     reference_body()[0].export(stl)

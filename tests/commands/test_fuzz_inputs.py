@@ -17,9 +17,9 @@ from snakemake.utils import validate
 
 import vleo.dsmc
 from vleo.cli import main
-from vleo.study.config_check import check_config
+from vleo.runtime.config_check import check_config
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 SCHEMA = str(ROOT / "workflow/schemas/config.schema.yaml")
 SEED = 20261215
 NUMERIC_JUNK = ["nan", "inf", "-inf", "abc", "", "1e400", "--", "0x1p3"]

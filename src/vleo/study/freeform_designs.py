@@ -2,7 +2,7 @@
 best design of every other kind flown there: the best paper-, body- and piclas-objective designs (optimised for
 and flown at that surface), the best ring and the reference.
 
-Every number comes from the same DSMC, lifetime and Δt_L pipeline (vleo.study.records / aggregate): the
+Every number comes from the same DSMC, lifetime and Δt_L pipeline (vleo.study.case_rows / aggregate): the
 free-form bodies' case records join the compared cases' records in `all_cases_table`, so their Δt_L and
 its error bar are computed exactly as for every other body. The panel model (the DSMC's own wall kernel,
 vleo.aero) is given beside the DSMC drag; on a convex body the two must agree within the DSMC's error bar."""

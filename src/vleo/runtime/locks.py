@@ -1,6 +1,6 @@
 """Stale Snakemake locks: after SIGKILL or a crash, `.snakemake/locks/` keeps the dead run's lock and the
 next run stops with a LockException until `snakemake --unlock`. The Snakefile calls
-`reclaim_stale_lock(workflow)` (through `vleo.study.config_check.preflight`): the main Snakemake process
+`reclaim_stale_lock(workflow)` (through `vleo.runtime.config_check.check_before_run`): the main Snakemake process
 records itself (host, pid, boot id, process start time) in `.snakemake/vleo-owners/`; if a later run
 finds lock files and every recorded owner is a process of this host that no longer runs, the locks are
 stale and are removed, so that "run the same command again" holds. A lock whose owner may be alive

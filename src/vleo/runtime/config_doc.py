@@ -1,10 +1,10 @@
 """config/README.md from the config schema (workflow/schemas/config.schema.yaml), the one home of the
 study's defaults and of the meaning of every key.
 
-    python -m vleo.study.config_doc            # rewrite config/README.md
-    python -m vleo.study.config_doc --check    # exit 1 if it is out of date
+    python -m vleo.runtime.config_doc            # rewrite config/README.md
+    python -m vleo.runtime.config_doc --check    # exit 1 if it is out of date
 
-tests/test_config_doc.py checks the README, the schema and config/config.yaml against each other."""
+tests/runtime/test_config_doc.py checks the README, the schema and config/config.yaml against each other."""
 
 from __future__ import annotations
 
@@ -21,13 +21,13 @@ README = ROOT / "config/README.md"
 HEADER = """\
 # Configuration keys
 
-<!-- Generated from workflow/schemas/config.schema.yaml by `python -m vleo.study.config_doc`: edit the
+<!-- Generated from workflow/schemas/config.schema.yaml by `python -m vleo.runtime.config_doc`: edit the
 schema (defaults and descriptions live there only), then regenerate this file. -->
 
 `config/config.yaml` is the paper's study, every value written out (each equals the schema's default);
 `config/test.yaml` a reduced grid merged over it (`snakemake -j2 --configfile config/test.yaml`). Both are
 validated against `workflow/schemas/config.schema.yaml` before any job runs: an unknown key or an
-out-of-range value stops Snakemake with a message naming it. `vleo.study.config_check` then checks what the
+out-of-range value stops Snakemake with a message naming it. `vleo.runtime.config_check` then checks what the
 schema cannot express, also before any job runs (`snakemake -n` stops): every number finite;
 `grid.surfaces`, `grid.ring_surfaces` and `grid.aoa_surface` multiples of 0.01 (file names carry two
 decimals); no grid or `better_designs` list empty; `dsmc.min_particles` and `dsmc.pilot_particles` ≤
@@ -106,7 +106,7 @@ def main(argv=None) -> int:
     text = render(load_schema())
     if args.check:
         if README.read_text() != text:
-            print(f"{README} is out of date: run python -m vleo.study.config_doc", file=sys.stderr)
+            print(f"{README} is out of date: run python -m vleo.runtime.config_doc", file=sys.stderr)
             return 1
         return 0
     README.write_text(text)

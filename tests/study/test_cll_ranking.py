@@ -1,4 +1,4 @@
-"""The workflow's CLL section: the drag-equivalent wall and the ranking table (vleo.study.cll_study)."""
+"""The workflow's CLL section: the drag-equivalent wall and the ranking table (vleo.study.cll_ranking)."""
 
 import pytest
 
@@ -6,7 +6,7 @@ from vleo.geometry.bodies import MeshResolution
 from vleo.geometry.build import reference_body
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.cll import cll_drag
-from vleo.study.cll_study import equivalent_wall, ranking_markdown, ranking_table
+from vleo.study.cll_ranking import equivalent_wall, ranking_markdown, ranking_table
 
 
 def _dsmc(cd, err=0.001, a_ref=0.01):

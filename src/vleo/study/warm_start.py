@@ -1,6 +1,0 @@
-"""Imported first by every workflow adapter: runs the job in the workflow's warm process when there is one
-(vleo.study.warm_process, docs/speed.md), else does nothing and the adapter runs in its own process."""
-
-from vleo.study.warm_process import delegate
-
-delegate()
