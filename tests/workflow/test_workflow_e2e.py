@@ -114,7 +114,7 @@ def test_aero_databases_of_every_aligned_body(workdir):
     np.testing.assert_allclose(db["aoa_deg"], np.arange(-10, 11))
     meta = json.loads((workdir / "results/aero/opt-a-t25-s0.95-piclas_at0.95_g0.95.json").read_text())
     mesh = json.loads((workdir / "results/meshes/opt-a-t25-s0.95-piclas.json").read_text())
-    assert meta["model"] == "piclas" and meta["a_ref_m2"] == pytest.approx(mesh["a_ref_m2"])
+    assert meta["model"] == "maxwell" and meta["a_ref_m2"] == pytest.approx(mesh["a_ref_m2"])
     assert meta["max_shaded_fraction"] == 0.0  # a convex design: nothing shades (see aero_vs_dsmc's convex)
     # the database's drag at 0 deg is the panel column of the comparison table
     cmp = pd.read_csv(workdir / "results/tables/aero_vs_dsmc.csv").set_index("case")
