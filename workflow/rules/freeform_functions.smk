@@ -87,7 +87,8 @@ def freeform_resolution_keys():
 def freeform_resolution_run(surface, tail, sym, level):
     """The optimum of one resolution-study run. The level whose spec is a main design's (config freeform's
     symmetry, n_polar x n_azimuth, at one of its surfaces) is that design's own file, not a second
-    optimisation of the same spec (issue 19; the optimiser is deterministic, so the row is the same)."""
+    optimisation of the same spec (docs/freeform.md, *Speed*; the optimiser is deterministic, so the row is
+    the same)."""
     main = spec_config(FREEFORM, config["body"], tail)
     if spec_config(FREEFORM, config["body"], tail, level, sym) == main and fmt_surface(surface) in {
         fmt_surface(s) for s in FREEFORM_SURFACES

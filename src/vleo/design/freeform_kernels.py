@@ -1,5 +1,6 @@
-"""Numba kernel of the per-face loop of vleo.design.freeform_geometry.polytope (issue 19: the loop in Python
-was ~90 % of a free-form optimisation's CPU time, 20 ms per polytope for the full study's 422 planes).
+"""Numba kernel of the per-face loop of vleo.design.freeform_geometry.polytope (in Python the loop
+takes ~90 % of a free-form optimisation's CPU time, 20 ms per polytope for the full study's 422 planes;
+docs/freeform.md, *Speed*).
 
 Bit-identical to the numpy loop it replaces (tests/design/test_freeform_kernels.py checks every output
 bit for bit against that loop, and the optimisations' support values against the numpy-loop run), so the

@@ -119,8 +119,8 @@ def clear_cache() -> None:
 
 def orbit_mean_cached(epoch, alts_km, scen: SolarScenario, inclination_deg: float, samples=DEFAULT_SAMPLES):
     """orbit_mean at one epoch, kept in the process: the decay's C_D A tables (vleo.orbit.decay._CdaTable)
-    ask for the same (epoch, altitudes, scenario, inclination) for every body of a study (issue 19: 7775
-    pymsis calls for 78 bodies x 4 scenarios, ~100 distinct). The arrays are returned read-only."""
+    ask for the same (epoch, altitudes, scenario, inclination) for every body of a study (uncached, the full study's
+    78 bodies x 4 scenarios made 7775 pymsis calls, ~100 of them distinct). The arrays are returned read-only."""
     alts_km = np.asarray(alts_km, dtype=float)
     key = (scen.key(), float(inclination_deg), tuple(samples), np.datetime64(epoch, "s").astype(np.int64).item(),
            alts_km.tobytes())

@@ -101,8 +101,8 @@ def run_case(mesh, face_part, names, atm, surface, aoa_deg: float, n_particles: 
     Error bars: drag and the multiple-reflection drag from the batches of one run (n_particles) and its paired
     first-hit tally; per-part drag (and per kind of part, summed per sample) from the same run's independent samples
     (`run_dsmc(face_groups=...)`: one work slot each, 16 at 32 batches) when n_seeds is 0 / None, or, with
-    n_seeds >= 2, from n_seeds extra independent runs of n_particles // n_seeds each (the study before
-    issue 19's de-duplication; same expectation). Panel-model quantities are exact, so DSMC - panel
+    n_seeds >= 2, from n_seeds extra independent runs of n_particles // n_seeds each (docs/appendages.md,
+    *One DSMC run per case*; same expectation). Panel-model quantities are exact, so DSMC - panel
     carries the DSMC's error bar only.
 
     variance_reduction: techniques of vleo.dsmc.variance for every DSMC run of the case on the appendage
