@@ -7,6 +7,11 @@ import os
 from snakemake.utils import min_version, validate
 
 from vleo.runtime import warm_process
+from vleo.runtime.config_check import check_config_files
+
+# the config files themselves first (size, YAML alias bombs, keys given twice), before Snakemake merges
+# the default config into the --configfile ones below (vleo.runtime.config_check, docs/workflow.md)
+check_config_files(["config/config.yaml", *map(str, workflow.overwrite_configfiles or ())])
 
 # Jobs inherit this: the optimiser's small dense linear algebra only loses from BLAS threading, and the
 # DSMC's numba threads are set per rule from `threads:`.

@@ -4,7 +4,12 @@ far from the cause): non-finite numbers, surfaces the file names cannot represen
 particle budgets that contradict each other, an MSIS date that does not parse.
 
 `check_before_run(config, workflow)` also reclaims a Snakemake lock whose owner process is gone (see
-`vleo.runtime.locks`)."""
+`vleo.runtime.locks`).
+
+`check_config_files(paths)` reads the config files themselves, before Snakemake merges them (the Snakefile's
+first call): a file that is too large, a YAML alias bomb (anchors whose aliases expand to more than
+MAX_CONFIG_VALUES values) and a key given twice in one mapping (YAML and JSON loaders keep the last one
+silently) stop the run with a message naming the file, the key and the line."""
 
 from __future__ import annotations
 
@@ -18,6 +23,105 @@ from vleo.physics.atmosphere import SPECIES_MASS_KG
 
 class ConfigError(ValueError):
     """A config value that passes the schema but cannot run; the message names the key."""
+
+
+MAX_CONFIG_BYTES = 4 * 2**20  # the study's own configs are a few kB
+MAX_CONFIG_VALUES = 200_000  # scalars, lists and mappings of a config once every alias is expanded
+MAX_CONFIG_DEPTH = 64  # nesting of lists and mappings
+
+
+def config_file_errors(path) -> list[str]:
+    """Why the config file `path` must not be loaded (empty if it may): larger than MAX_CONFIG_BYTES, not
+    readable, YAML aliases expanding to more than MAX_CONFIG_VALUES values, nesting deeper than
+    MAX_CONFIG_DEPTH, or a key given twice in one mapping. The file is composed (YAML nodes, aliases shared)
+    and never constructed, so an alias bomb costs no memory here."""
+    import os
+
+    import yaml
+
+    path = os.fspath(path)
+    try:
+        size = os.path.getsize(path)
+        if size > MAX_CONFIG_BYTES:
+            return [f"config file {path!r} is {size} bytes, more than the {MAX_CONFIG_BYTES} a config may have"]
+        with open(path, "rb") as f:
+            text = f.read().decode("utf-8")
+    except UnicodeDecodeError:
+        return [f"config file {path!r} is not UTF-8 text"]
+    except OSError as exc:
+        return [f"config file {path!r} cannot be read ({exc.strerror})"]
+    try:
+        root = yaml.compose(text, Loader=yaml.SafeLoader)  # JSON is YAML too (as Snakemake reads it)
+    except yaml.YAMLError as exc:
+        return [f"config file {path!r} is not valid YAML or JSON: {exc}".replace("\n", " ")]
+    except RecursionError:
+        return [f"config file {path!r} nests lists or mappings too deeply"]
+    if root is None:
+        return []
+    errors: list[str] = []
+    sizes: dict[int, int] = {}
+    on_path: set[int] = set()
+
+    def expanded(node, where: str, depth: int) -> int:
+        """Values under `node` with every alias expanded (memoised per node: an alias is the same node)."""
+        key = id(node)
+        if key in sizes:
+            return sizes[key]
+        if depth > MAX_CONFIG_DEPTH:
+            raise _TooBig(f"config file {path!r}: {where or 'the top level'} nests lists or mappings more than "
+                          f"{MAX_CONFIG_DEPTH} deep")
+        if key in on_path:
+            raise _TooBig(f"config file {path!r}: {where} refers to itself through an alias")
+        on_path.add(key)
+        n = 1
+        if isinstance(node, yaml.MappingNode):
+            seen: dict = {}
+            for k, v in node.value:
+                name = k.value if isinstance(k, yaml.ScalarNode) else None
+                if name == "<<":  # a merge key: its mappings' keys count as given here
+                    n += expanded(v, where, depth + 1)
+                    continue
+                sub = f"{where}.{name}" if where else str(name)
+                if name is not None:
+                    if name in seen:
+                        errors.append(f"config file {path!r}: key {sub!r} is given twice (lines {seen[name]} "
+                                      f"and {k.start_mark.line + 1}); keep one")
+                    else:
+                        seen[name] = k.start_mark.line + 1
+                n += expanded(v, sub, depth + 1)
+        elif isinstance(node, yaml.SequenceNode):
+            for i, v in enumerate(node.value):
+                n += expanded(v, f"{where}[{i}]", depth + 1)
+        if n > MAX_CONFIG_VALUES:
+            raise _TooBig(f"config file {path!r}: {where or 'the file'} expands to more than {MAX_CONFIG_VALUES} "
+                          "values through YAML aliases (*name); an alias bomb? Write the values out, or use fewer "
+                          "aliases")
+        on_path.discard(key)
+        sizes[key] = n
+        return n
+
+    try:
+        expanded(root, "", 0)
+    except _TooBig as exc:
+        return [str(exc)]
+    return errors
+
+
+class _TooBig(Exception):
+    pass
+
+
+def check_config_files(paths) -> None:
+    """The Snakefile's first call: every config file that exists in `paths` (the default config and
+    Snakemake's --configfile files) passes `config_file_errors`, or Snakemake stops with exit code 2 and the
+    messages, before it merges, validates or expands anything."""
+    import os
+    import sys
+
+    errors = [e for p in paths if os.path.exists(p) for e in config_file_errors(p)]
+    if errors:
+        print("vleo: invalid config file:\n  " + "\n  ".join(errors), file=sys.stderr)
+        raise SystemExit(2)
 
 
 def _walk(node, path=""):
@@ -271,3 +375,20 @@ def _freeform_errors(ff: dict | None, body: dict) -> list[str]:
                 errors.append(f"freeform ({where}): {exc}")
                 break
     return errors
+
+
+def main(argv=None) -> int:
+    """`python -m vleo.runtime.config_check FILE...`: the file checks of `check_config_files`, for a config one
+    did not write, before giving it to `snakemake --configfile` (Snakemake merges such files itself before the
+    Snakefile runs: an alias bomb of mappings would take its memory there)."""
+    import sys
+
+    paths = sys.argv[1:] if argv is None else argv
+    errors = [e for p in paths for e in config_file_errors(p)]
+    for e in errors:
+        print(f"vleo: {e}", file=sys.stderr)
+    return 2 if errors else 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
