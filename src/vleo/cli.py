@@ -8,7 +8,9 @@ import importlib
 import os
 import pkgutil
 import re
+import signal
 import sys
+import threading
 
 # before numpy loads (nothing above imports it): the commands parallelise with numba threads (--threads), and
 # OpenBLAS's own workers, left spinning after each large numpy product, would only take cores from them
@@ -38,14 +40,45 @@ def main(argv=None) -> int:
         parser.print_help()
         return 0
     _check_single_values(parser, args)
+    previous = _catch_termination()
     try:
         return int(args.func(args) or 0)
     except VleoInputError as exc:
         print(f"vleo {args.command}: error: {plain_message(exc)}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
-        print(f"vleo {args.command}: interrupted; no output written", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as exc:
+        signum = getattr(exc, "signum", signal.SIGINT)
+        print(f"vleo {args.command}: interrupted ({signal.Signals(signum).name}); no output written",
+              file=sys.stderr)
+        return 128 + int(signum)
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM or SIGHUP, raised where the command is, like Ctrl-C's KeyboardInterrupt (a subclass of it, so
+    that every cleanup of an interrupt runs: the output set's stage is removed, no output appears)."""
+
+    def __init__(self, signum: int):
+        super().__init__(signal.Signals(signum).name)
+        self.signum = int(signum)
+
+
+def _raise_terminated(signum, frame):
+    raise Terminated(signum)
+
+
+def _catch_termination() -> dict:
+    """SIGTERM and SIGHUP raise `Terminated` while a command runs (the main thread only; a signal the parent
+    set to be ignored, as `nohup` does for SIGHUP, stays ignored). Returns the handlers to put back."""
+    previous = {}
+    if threading.current_thread() is not threading.main_thread():
+        return previous
+    for sig in (signal.SIGTERM, signal.SIGHUP):
+        if signal.getsignal(sig) is signal.SIG_DFL:
+            previous[sig] = signal.signal(sig, _raise_terminated)
+    return previous
 
 
 def _check_single_values(parser, args) -> None:

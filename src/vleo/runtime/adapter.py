@@ -2,7 +2,11 @@
 
 Every adapter starts with `log = setup(snakemake)`; steps that run numba kernels say so with
 `setup(snakemake, numba=True)`, which gives numba the rule's `threads:` (Snakemake does not set
-NUMBA_NUM_THREADS). Matplotlib's backend is not set here: the workflow exports MPLBACKEND=Agg."""
+NUMBA_NUM_THREADS). Matplotlib's backend is not set here: the workflow exports MPLBACKEND=Agg.
+
+`setup` also checks the job's input files (vleo.runtime.intermediates.check_inputs): a truncated DSMC result
+or mesh stops the job with a message naming it, and is deleted when the workflow made it, so that the next
+run rebuilds it."""
 
 from __future__ import annotations
 
@@ -19,6 +23,9 @@ def setup(snakemake, numba: bool = False) -> logging.Logger:
         log.info("running in a fork of the workflow's warm process (vleo.runtime.warm_process)")
     if numba:
         log.info("numba threads: %d", rule_threads(snakemake))
+    from vleo.runtime.intermediates import check_inputs
+
+    check_inputs(snakemake, log)
     return log
 
 
