@@ -196,26 +196,38 @@ class OutputSet:
         return staged
 
     def commit(self) -> list[Path]:
-        moved = []
+        """Move every staged file onto its target. If a move fails (a full disk, a vanished directory), the
+        files already moved are taken back: a target that existed gets its old file again (kept as a hard link
+        in the stage, which costs no space, or moved aside where the file system has no hard links), a new one is
+        removed; the stage is removed either way."""
+        pairs = [(Path(dirpath) / name, Path(anc) / (Path(dirpath) / name).relative_to(root))
+                 for anc, root in self._stage_roots.items() for dirpath, _, files in os.walk(root) for name in files]
+        moved = []  # (target, its old file kept in the stage, or None where there was none)
         try:
-            for anc, root in self._stage_roots.items():
-                for dirpath, _, files in os.walk(root):
-                    for name in files:
-                        src = Path(dirpath) / name
-                        dst = Path(anc) / src.relative_to(root)
-                        dst.parent.mkdir(parents=True, exist_ok=True)
-                        os.replace(src, dst)
-                        moved.append(dst)
+            for i, (src, dst) in enumerate(pairs):
+                dst.parent.mkdir(parents=True, exist_ok=True)
+                old = None
+                if dst.is_file():
+                    old = src.parent / f".vleo-old-{i}"
+                    try:
+                        os.link(dst, old)
+                    except OSError:  # no hard links here: move the old file aside instead
+                        os.replace(dst, old)
+                moved.append((dst, old))  # before the move, so that a move that fails still gets its old file back
+                os.replace(src, dst)
         except BaseException:
-            for dst in moved:  # all or none: take back what already landed
+            for dst, old in moved:  # all or none: take back what already landed
                 try:
-                    dst.unlink()
+                    if old is not None:
+                        os.replace(old, dst)
+                    else:
+                        dst.unlink()
                 except OSError:
                     pass
             raise
         finally:
             self.discard()
-        return moved
+        return [dst for dst, _ in moved]
 
     def discard(self) -> None:
         for root in self._stage_roots.values():
