@@ -1,8 +1,13 @@
 """SIGINT, SIGTERM and SIGHUP stop a command the same way: exit 128 + the signal's number, one line naming it,
 no output and no `.vleo-stage-*` directory left (vleo.cli)."""
+import os
+import pty
+import re
+import select
 import signal
 import subprocess
 import sys
+import threading
 import time
 
 import pytest
@@ -48,3 +53,62 @@ def test_handlers_put_back_and_ignored_signals_stay_ignored(tmp_path):
         assert signal.getsignal(signal.SIGTERM) is term
     finally:
         signal.signal(signal.SIGHUP, before)
+
+
+STOP_WITHIN_S = 5.0  # docs/dsmc.md: kernel calls of about 0.25 s (api.CALL_S); the rest is slack for a busy host
+
+
+@pytest.mark.slow
+def test_ctrl_c_stops_a_long_run_within_seconds(tmp_path):
+    """Ctrl-C in the middle of a run of minutes (its progress bar, on a terminal, shows it tracing): exit 130
+    within STOP_WITHIN_S, the one-line message, no output and no .vleo-stage-* directory left."""
+    trimesh.creation.icosphere(subdivisions=3, radius=0.1).export(tmp_path / "body.stl")
+    out_dir = tmp_path / "out"
+    out_dir.mkdir()
+    argv = ["dsmc", str(tmp_path / "body.stl"), "--alpha-t", "1", "--g", "1", "--particles", "2000000000",
+            "--seed", "1", "--out", str(out_dir / "r.json"), "--surface-out", str(out_dir / "s.csv")]
+    master, slave = pty.openpty()  # stderr a terminal: the progress bar is drawn
+    proc = subprocess.Popen([sys.executable, "-c", f"import sys; from vleo.cli import main; sys.exit(main({argv!r}))"],
+                            stdin=subprocess.DEVNULL, stderr=slave)
+    os.close(slave)
+    seen = bytearray()
+
+    def drain():  # read the terminal to its end, so that the bar never blocks the run
+        while True:
+            if select.select([master], [], [], 0.1)[0]:
+                try:
+                    data = os.read(master, 4096)
+                except OSError:
+                    return
+                if not data:
+                    return
+                seen.extend(data)
+            elif proc.poll() is not None:
+                return
+
+    reader = threading.Thread(target=drain, daemon=True)
+    reader.start()
+    bar = re.compile(rb"vleo dsmc \[#* *\] +([0-9.]+)% +([0-9.]+) s")
+    try:
+        deadline = time.time() + 300  # a cold numba cache compiles first
+        while not (steps := bar.findall(bytes(seen))) or float(steps[-1][1]) < 2.0:
+            assert proc.poll() is None and time.time() < deadline, bytes(seen).decode(errors="replace")
+            time.sleep(0.05)
+        percent, elapsed = (float(v) for v in bar.findall(bytes(seen))[-1])
+        # the run had far to go: left alone it would not have ended within the time allowed to stop
+        assert elapsed * (100.0 - percent) / max(percent, 1e-3) > 10 * STOP_WITHIN_S, (percent, elapsed)
+        t_sig = time.monotonic()
+        proc.send_signal(signal.SIGINT)
+        rc = proc.wait(timeout=120)
+        stopped_s = time.monotonic() - t_sig
+    finally:
+        proc.kill()
+        proc.wait()
+        reader.join(timeout=5)
+        os.close(master)
+    err = bytes(seen).decode(errors="replace")
+    assert rc == 130, err
+    assert stopped_s < STOP_WITHIN_S, (stopped_s, err)
+    assert "vleo dsmc: interrupted (SIGINT); no output written" in err
+    assert "Traceback" not in err
+    assert list(out_dir.iterdir()) == []

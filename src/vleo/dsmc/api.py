@@ -24,6 +24,7 @@ from vleo.dsmc.injection import InjectionBox, allocate, face_fluxes
 from vleo.dsmc.kernel_records import (
     NO_FIRST_FLIGHTS,
     NO_FIRST_HITS,
+    ChunkSums,
     FieldTally,
     FirstFlights,
     Gas,
@@ -36,6 +37,7 @@ from vleo.dsmc.kernel_records import (
 from vleo.dsmc.options import Attitude, Outputs, Sampling, options_from_keywords
 from vleo.dsmc.tally import DragProfile, SurfaceTally, slice_areas
 from vleo.dsmc.trace import (
+    N_CHUNK_SUMS,
     N_FIELD,
     N_STATS,
     N_TRI,
@@ -62,7 +64,15 @@ from vleo.walls import WALL_LAWS, CllSurface, Surface, law_of, make_surface, wal
 
 MAX_SLOTS = 16  # work slots (fixed, so results do not depend on the thread count)
 SLOT_TALLY_BYTES = 64 * 2**20
-N_CHUNKS = 16  # kernel calls per run (progress bar steps); fixed for the same reason
+N_CHUNKS = 16  # chunks of a batch's particles whose sums are added to the tallies; fixed for the same reason
+# Each chunk is traced in kernel calls sized to take about CALL_S, so that Ctrl-C, which Python sees only
+# between two calls, stops a run within about a second. A call traces whole rows of batches (the j-th batch of
+# every slot) or a part of the chunk's particles of one row, so that every slot still runs its batches one after
+# another; a chunk's sums run on from call to call (trace.trace_slot): where the calls are cut changes no number.
+CALL_S = 0.25
+CALL_PARTICLES_FIRST = 2**14  # the first call's particles; later calls follow the measured speed
+CALL_PARTICLES_MAX = 2**22  # a call's particles at most: the sorted first flights hold about 80 bytes each
+CALL_GROWTH = 4.0  # from one call to the next, at most this factor more or fewer particles
 # meshes from this many triangles cast the first rays in the order of their entry points (trace.first_flights):
 # their trees outgrow the core's cache, and rays cast one after another then share its nodes. Smaller trees
 # stay in cache, and the ordering would cost more than it saves. Same numbers either way.
@@ -189,6 +199,37 @@ class DsmcResult:
         return out
 
 
+def _next_call(budget: int, traced: int, seconds: float) -> int:
+    """Particles of the next kernel call: the last call's (`traced` in `seconds`) scaled to CALL_S, within
+    CALL_GROWTH of the last `budget`, at most CALL_PARTICLES_MAX, at least one."""
+    if seconds > 0.0:
+        want = traced * CALL_S / seconds
+        budget = min(max(want, budget / CALL_GROWTH), budget * CALL_GROWTH)
+    return int(min(max(budget, 1), CALL_PARTICLES_MAX))
+
+
+def _calls(c0: int, c1: int, n_batches: int, n_slots: int, budget):
+    """The kernel calls (b0, b1, p0, p1) of the chunk c0..c1-1, in order: rows of n_slots batches (the j-th
+    batch of every slot) with the chunk's whole range while `budget()` particles hold at least one row, else
+    one row at a time in parts of budget() // n_slots particles per batch (one at least). `budget` is asked
+    before each call, so the calls follow the speed measured so far."""
+    rows = -(-n_batches // n_slots)
+    r = 0
+    while r < rows:
+        fit = budget() // ((c1 - c0) * n_slots)
+        if fit >= 1:
+            r1 = min(rows, r + fit)
+            yield r * n_slots, min(n_batches, r1 * n_slots), c0, c1
+            r = r1
+            continue
+        p0 = c0
+        while p0 < c1:
+            p1 = min(c1, p0 + max(1, budget() // n_slots))
+            yield r * n_slots, min(n_batches, (r + 1) * n_slots), p0, p1
+            p0 = p1
+        r += 1
+
+
 def _progress(done: int, total: int, t0: float) -> None:
     frac = done / total
     bar = "#" * int(30 * frac)
@@ -288,7 +329,8 @@ def _allocate_tallies(tm, box, u, moment_point, field, profile_bins, batches, n_
 
 
 def _trace(work, inj, gas, wall, bvh, tallies, field, profile, threads, progress, first_hits=NO_FIRST_HITS):
-    """Run the kernel over all particles in N_CHUNKS fixed chunks; returns (trace seconds, threads used).
+    """Run the kernel over all particles: N_CHUNKS fixed chunks of each batch's particle indices, each traced in
+    calls of about CALL_S (the numbers do not depend on the calls); returns (trace seconds, threads used).
     first_hits: (Tallies, ProfileTally) of the first hits alone when work.first_hits."""
     old_threads = numba.get_num_threads()
     if threads is not None:
@@ -299,19 +341,28 @@ def _trace(work, inj, gas, wall, bvh, tallies, field, profile, threads, progress
     edges = np.linspace(0, work.n_per_batch, min(N_CHUNKS, work.n_per_batch) + 1).astype(np.int64)
     bvh_rec = bvh.arrays()
     sort_first = bvh.tris.shape[0] >= SORTED_FIRST_MIN_TRIANGLES
+    sums = np.zeros((work.n_batches, N_CHUNK_SUMS))
+    budget = [CALL_PARTICLES_FIRST]
+    total = work.n_per_batch * work.n_batches
+    traced = 0
     t_trace = time.perf_counter()
     try:
         for j in range(len(edges) - 1):
-            p0, p1 = int(edges[j]), int(edges[j + 1])
-            if sort_first:
-                first = FirstFlights(*first_flights(p0, p1, work, inj, gas, bvh_rec))
-            else:
-                first = NO_FIRST_FLIGHTS
-            trace_chunk(p0, p1, work, inj, gas, wall, bvh_rec, tallies, field, profile, first, *first_hits,
-                        used_threads)
-            del first  # before the next call's are made: one call's first flights in memory at a time
-            if progress:
-                _progress(j + 1, len(edges) - 1, t_trace)
+            chunk = ChunkSums(int(edges[j]), int(edges[j + 1]), sums)
+            for b0, b1, p0, p1 in _calls(chunk.p0, chunk.p1, work.n_batches, work.n_slots, lambda: budget[0]):
+                t_call = time.perf_counter()
+                if sort_first:
+                    first = FirstFlights(*first_flights(b0, b1, p0, p1, work, inj, gas, bvh_rec))
+                else:
+                    first = NO_FIRST_FLIGHTS
+                trace_chunk(b0, b1, p0, p1, chunk, work, inj, gas, wall, bvh_rec, tallies, field, profile, first,
+                            *first_hits, used_threads)
+                del first  # before the next call's are made: one call's first flights in memory at a time
+                n = (b1 - b0) * (p1 - p0)
+                budget[0] = _next_call(budget[0], n, time.perf_counter() - t_call)
+                traced += n
+                if progress:
+                    _progress(traced, total, t_trace)
     finally:
         numba.set_num_threads(old_threads)
     return time.perf_counter() - t_trace, used_threads

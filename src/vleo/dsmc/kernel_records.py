@@ -41,10 +41,15 @@ Wall = namedtuple("Wall", ["model", "params", "thermal_speeds"])
 # face number of each triangle (closest-hit ties), and the traversal stack size the tree needs
 BvhArrays = namedtuple("BvhArrays", ["nodes", "links", "tris", "normal", "order", "stack_size"])
 
-# the first flights of one kernel call (trace.first_flights): per particle q = b * (p1 - p0) + (i - p0) of
+# the first flights of one kernel call (trace.first_flights): per particle q = (b - b0) * (p1 - p0) + (i - p0) of
 # the call its position and velocity (q, 6), its random stream after the injection, its first hit (t, triangle)
 FirstFlights = namedtuple("FirstFlights", ["pv", "state", "t", "tri"])
 NO_FIRST_FLIGHTS = FirstFlights(np.zeros((0, 6)), np.zeros(0, np.uint64), np.zeros(0), np.zeros(0, np.int64))
+
+# the fixed chunk p0..p1-1 (particle indices in a batch) that a kernel call traces a part of, and per batch
+# (B, N_CHUNK_SUMS) the chunk's floating-point sums so far: a chunk's sums are taken in index order across
+# the calls it is cut into, so that where the calls are cut changes no bit (trace.trace_slot, api._trace)
+ChunkSums = namedtuple("ChunkSums", ["p0", "p1", "sums"])
 
 # per batch (rows): force per species (B, S, 3), moment (B, 3), heat (B), integer statistics (B, N_STATS),
 # largest relative speed change (B); per work slot: triangle tallies (slots, T, N_TRI); the moment point; per

@@ -6,8 +6,9 @@ order. Every sum therefore happens in the same order for any number of threads. 
 thread, and each part claims slots (or batches, or blocks of rays) one at a time (claim.py), so which thread runs
 a slot changes only the time.
 
-`trace_chunk(p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, first, parts)` takes its inputs as the
-records of `records.py`: what to trace (Work), the free-stream source (Injection), the species (Gas),
+`trace_chunk(b0, b1, p0, p1, chunk, work, inj, gas, wall, bvh, tallies, field, profile, first, parts)` traces
+particles p0..p1-1 of batches b0..b1-1 and takes its inputs as the records of `records.py`: the fixed chunk that
+p0..p1-1 is a part of and its running sums (ChunkSums), what to trace (Work), the free-stream source (Injection), the species (Gas),
 the wall law (Wall: its kernel id and parameters, vleo.walls), the mesh (BvhArrays), and the three tallies it adds into (Tallies: forces,
 moments, heat, statistics, per-triangle; FieldTally: flow-field grid; ProfileTally: drag along the body), and
 the particles' first flights (FirstFlights: `first_flights` injects the call's particles and casts their first rays
@@ -37,6 +38,11 @@ MAX_BIN_BITS = 8
 ENTRY_PART_MIN = 4096
 # hits a slot keeps before adding them to its triangle tallies (`add_hits`): 512 x 48 bytes, within L1
 HIT_BUFFER = 512
+# columns of ChunkSums.sums, a batch's sums carried from one call to the next within a chunk: the batch's
+# moment (0-2) and heat (3), its first hits' moment and heat (4-7: acc1[3:7]); the group in progress at the
+# call's end (one at most: a group is a contiguous range of particles): force (8-10), drag contributions'
+# sum and sum of squares (11, 12), wall hits (13), first hits' force (14-16: acc1[0:3])
+N_CHUNK_SUMS = 17
 
 
 @njit(cache=True, inline="always")
@@ -225,9 +231,9 @@ def bin_bits(n):
     return bits
 
 
-def first_flights(p0, p1, work, inj, gas, bvh):
-    """Inject particles p0..p1-1 of every batch and cast each one's first ray. Returns, per particle q =
-    b * (p1 - p0) + (i - p0): position and velocity (q, 6), its stream after the injection's draws, and its
+def first_flights(b0, b1, p0, p1, work, inj, gas, bvh):
+    """Inject particles p0..p1-1 of batches b0..b1-1 and cast each one's first ray. Returns, per particle q =
+    (b - b0) * (p1 - p0) + (i - p0): position and velocity (q, 6), its stream after the injection's draws, and its
     first hit (t, triangle in BVH order or -1), for trace_chunk to go on from (records.FirstFlights).
 
     The rays are cast in the order of their entry points: box face, then the Morton order of a grid of
@@ -240,7 +246,7 @@ def first_flights(p0, p1, work, inj, gas, bvh):
     (less reuse of the tree between neighbouring rays: 10-18 % slower on one thread; docs/speed.md, *Routes
     measured and not taken*)."""
     parts = get_num_threads()
-    pv, st, key, per_face = inject_first_flights(p0, p1, work, inj, gas, parts)
+    pv, st, key, per_face = inject_first_flights(b0, b1, p0, p1, work, inj, gas, parts)
     perm, pos = entry_order(key, per_face, parts)
     t_cast, tri_cast = cast_in_order(pv, perm, bvh, parts)
     t_first, tri_first = to_particle_order(t_cast, tri_cast, pos)
@@ -249,11 +255,11 @@ def first_flights(p0, p1, work, inj, gas, bvh):
 
 # error_model="numpy": as trace_chunk (speeds are never zero)
 @njit(cache=True, parallel=True, error_model="numpy")
-def inject_first_flights(p0, p1, work, inj, gas, parts):
+def inject_first_flights(b0, b1, p0, p1, work, inj, gas, parts):
     """`first_flights`' particles injected: (position and velocity (q, 6), stream, entry key, keys per face); the
     key is the box face, then the Morton order of the particle's bin on it."""
     n_b = p1 - p0
-    n = work.n_batches * n_b
+    n = (b1 - b0) * n_b
     bits = bin_bits(n)
     bins = 1 << bits
     per_face = bins * bins
@@ -264,8 +270,8 @@ def inject_first_flights(p0, p1, work, inj, gas, parts):
     nxt = new_counter()  # the next batch to claim (claim.py: no static split of the batches)
     for _part in prange(parts):
         while True:
-            b = claim_next(nxt)
-            if b >= work.n_batches:
+            b = b0 + claim_next(nxt)
+            if b >= b1:
                 break
             for grp in range(inj.grp_species.shape[0]):
                 lo_i = max(p0, inj.grp_offset[grp])
@@ -278,7 +284,7 @@ def inject_first_flights(p0, p1, work, inj, gas, parts):
                 a = flux_normal_drift(inj.drift, face, c)
                 w_gauss, w_ray = flux_normal_weights(a)  # once per group, not per particle
                 for i in range(lo_i, hi_i):
-                    q = b * n_b + i - p0
+                    q = (b - b0) * n_b + i - p0
                     px, py, pz, vx, vy, vz, state = inject_in_cell_w(glo, ghi, inj.drift, face, c, inj.grp_q0[grp],
                                                                      inj.grp_q1[grp], a, w_gauss, w_ray,
                                                                      stream_key(work.seed, b * work.n_per_batch + i))
@@ -376,10 +382,14 @@ def to_particle_order(t_cast, tri_cast, pos):
 
 # error_model="numpy": no Python zero-division checks in the hot loop (speeds are never zero)
 @njit(cache=True, error_model="numpy")
-def trace_slot(s, p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, first, stack, stack_t, hb_tri,
+def trace_slot(s, b0, b1, p0, p1, chunk, work, inj, gas, wall, bvh, tallies, field, profile, first, stack, stack_t, hb_tri,
                hb_val, hit1, prof1, hb1_tri, hb1_val, acc1, cnt1):
-    """Slot s's share of a `trace_chunk` call: particles p0..p1-1 of its batches s, s + S, ..., in index order,
-    into its own rows of the tallies. stack, stack_t: the traversal's scratch; hb_tri, hb_val: the hit buffer
+    """Slot s's share of a `trace_chunk` call: particles p0..p1-1 of its batches s, s + S, ... within b0..b1-1
+    (b0 a multiple of S), in index order, into its own rows of the tallies. p0..p1-1 is a part of the fixed chunk chunk.p0..chunk.p1-1: a batch's
+    and a group's floating-point sums start at the chunk's first particle, run on through chunk.sums from one
+    call to the next, and are added to the tallies after the chunk's last particle, so that each sum takes the
+    same terms in the same order however the chunk is cut into calls; counts and extremes are added per call
+    (exact either way). stack, stack_t: the traversal's scratch; hb_tri, hb_val: the hit buffer
     (empty on return). With work.first_hits, every particle's first hit also goes into `hit1` (Tallies) and
     `prof1` (ProfileTally) through its own hit buffer hb1_tri, hb1_val: each sum taken in the order the run
     with max_reflections=1 takes it, so those tallies are that run's in every bit; all but `hit1.grp` (the
@@ -387,7 +397,7 @@ def trace_slot(s, p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, fi
     hits' running sums and counters, in memory rather than in registers, so that a run without first hits keeps
     the registers of its own loop. `trace_chunk` is the loop that claims the slots and calls this."""
     n_groups = inj.grp_species.shape[0]
-    n_per_batch, n_batches, n_slots = work.n_per_batch, work.n_batches, work.n_slots
+    n_per_batch, n_slots = work.n_per_batch, work.n_slots
     ref_point = tallies.ref_point
     # the arrays the loop writes into are taken out of their records here: numba (0.68) loses writes made
     # through a record's field inside a prange loop (`tallies.heat[b] += x` would not reach the caller),
@@ -395,6 +405,7 @@ def trace_slot(s, p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, fi
     b_force, b_moment, b_heat, b_stats, b_speed_dev = (tallies.force, tallies.moment, tallies.heat,
                                                        tallies.stats, tallies.speed_dev)
     s_tri, s_field, b_prof, s_grp = tallies.tri, field.grid, profile.drag, tallies.grp
+    c0, c1, c_sums = chunk.p0, chunk.p1, chunk.sums
     u0, u1, u2 = profile.flow_dir[0], profile.flow_dir[1], profile.flow_dir[2]
     given_first = first.t.shape[0] > 0  # else (NO_FIRST_FLIGHTS) inject and cast the first rays here
     tri_t = s_tri[s]
@@ -409,13 +420,18 @@ def trace_slot(s, p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, fi
         hit1.speed_dev
     tri1_t, b1_prof = hit1.tri[s1], prof1.drag
     cnt1[0] = 0  # entries in the first hits' hit buffer
-    for b in range(s, n_batches, n_slots):
-        mx = my = mz = 0.0
-        heat = 0.0
+    for b in range(b0 + s, b1, n_slots):
         # the first hits' batch sums: force of the group (0-2), moment (3-5), heat (6), extreme speed ratios
         # squared (7, 8); cnt1[1]: leaks on the first ray
-        for j in range(3, 7):
-            acc1[j] = 0.0
+        if p0 > c0:  # the chunk began in an earlier call: its sums so far
+            mx, my, mz, heat = c_sums[b, 0], c_sums[b, 1], c_sums[b, 2], c_sums[b, 3]
+            for j in range(3, 7):
+                acc1[j] = c_sums[b, j + 1]
+        else:
+            mx = my = mz = 0.0
+            heat = 0.0
+            for j in range(3, 7):
+                acc1[j] = 0.0
         acc1[7] = np.inf
         acc1[8] = -np.inf
         cnt1[1] = 0
@@ -439,13 +455,19 @@ def trace_slot(s, p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, fi
             glo, ghi = inj.grp_lo[grp], inj.grp_hi[grp]  # the face (or face cell) the group starts on
             a = flux_normal_drift(inj.drift, face, c)
             w_gauss, w_ray = flux_normal_weights(a)
-            fx = fy = fz = 0.0
-            d_sum = d_sq = 0.0  # the group's per-particle drag contributions: sum and sum of squares
-            g_hits = 0
-            acc1[0] = acc1[1] = acc1[2] = 0.0
+            if lo_i > max(c0, inj.grp_offset[grp]):  # the group's part of the chunk began in the call before
+                fx, fy, fz = c_sums[b, 8], c_sums[b, 9], c_sums[b, 10]
+                d_sum, d_sq = c_sums[b, 11], c_sums[b, 12]
+                g_hits = int(c_sums[b, 13])
+                acc1[0], acc1[1], acc1[2] = c_sums[b, 14], c_sums[b, 15], c_sums[b, 16]
+            else:
+                fx = fy = fz = 0.0
+                d_sum = d_sq = 0.0  # the group's per-particle drag contributions: sum and sum of squares
+                g_hits = 0
+                acc1[0] = acc1[1] = acc1[2] = 0.0
             for i in range(lo_i, hi_i):
                 if given_first:  # injected, and its first ray cast, by first_flights
-                    q = b * (p1 - p0) + i - p0
+                    q = (b - b0) * (p1 - p0) + i - p0
                     px, py, pz = first.pv[q, 0], first.pv[q, 1], first.pv[q, 2]
                     vx, vy, vz = first.pv[q, 3], first.pv[q, 4], first.pv[q, 5]
                     state = first.state[q]
@@ -546,6 +568,11 @@ def trace_slot(s, p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, fi
                     d_sum += pd
                     d_sq += pd * pd
                     g_hits += hits
+            if hi_i < min(c1, inj.grp_offset[grp + 1]):  # the group goes on in the next call
+                c_sums[b, 8], c_sums[b, 9], c_sums[b, 10] = fx, fy, fz
+                c_sums[b, 11], c_sums[b, 12], c_sums[b, 13] = d_sum, d_sq, g_hits
+                c_sums[b, 14], c_sums[b, 15], c_sums[b, 16] = acc1[0], acc1[1], acc1[2]
+                continue
             grp_t[grp, 0] += d_sum
             grp_t[grp, 1] += d_sq
             grp_t[grp, 2] += g_hits
@@ -556,18 +583,24 @@ def trace_slot(s, p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, fi
                 f1_force[b, k, 0] += acc1[0]
                 f1_force[b, k, 1] += acc1[1]
                 f1_force[b, k, 2] += acc1[2]
-        b_moment[b, 0] += mx
-        b_moment[b, 1] += my
-        b_moment[b, 2] += mz
-        b_heat[b] += heat
+        if p1 < c1:  # the chunk goes on in the next call
+            c_sums[b, 0], c_sums[b, 1], c_sums[b, 2], c_sums[b, 3] = mx, my, mz, heat
+            for j in range(3, 7):
+                c_sums[b, j + 1] = acc1[j]
+        else:
+            b_moment[b, 0] += mx
+            b_moment[b, 1] += my
+            b_moment[b, 2] += mz
+            b_heat[b] += heat
+            if tally1:
+                f1_moment[b, 0] += acc1[3]
+                f1_moment[b, 1] += acc1[4]
+                f1_moment[b, 2] += acc1[5]
+                f1_heat[b] += acc1[6]
         store_batch_stats(b_stats, b, n_hitp, n_multi, n_hits, n_cap, n_leak, n_exit, max_hits, n_rays)
         if q_lo <= q_hi:  # the batch had hits
             b_speed_dev[b] = max(b_speed_dev[b], abs(np.sqrt(q_lo) - 1.0), abs(np.sqrt(q_hi) - 1.0))
         if tally1:
-            f1_moment[b, 0] += acc1[3]
-            f1_moment[b, 1] += acc1[4]
-            f1_moment[b, 2] += acc1[5]
-            f1_heat[b] += acc1[6]
             # stopped at its first hit, every hitting particle meets the cap once and each of the call's
             # p1 - p0 particles of the batch casts one ray
             n_leak1 = cnt1[1]
@@ -581,9 +614,11 @@ def trace_slot(s, p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, fi
 
 # error_model="numpy": no Python zero-division checks in the hot loop (speeds are never zero)
 @njit(cache=True, parallel=True, error_model="numpy")
-def trace_chunk(p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, first, hit1, prof1, parts):
-    """Trace particles p0..p1-1 of every batch (particle p of batch b has id b * n_per_batch + p) on from
-    their first flights `first` (records.FirstFlights of `first_flights(p0, p1, ...)`), or, given
+def trace_chunk(b0, b1, p0, p1, chunk, work, inj, gas, wall, bvh, tallies, field, profile, first, hit1, prof1, parts):
+    """Trace particles p0..p1-1 of batches b0..b1-1 (particle p of batch b has id b * n_per_batch + p; b0 a
+    multiple of the slot count, so that every slot runs its batches in their order), a part of the fixed chunk
+    `chunk` (records.ChunkSums: its range and running sums, see trace_slot), on from their first flights
+    `first` (records.FirstFlights of `first_flights(b0, b1, p0, p1, ...)`), or, given
     records.NO_FIRST_FLIGHTS, inject them and cast their first rays in index order here (the same numbers);
     hit1, prof1: the first hits' tallies (work.first_hits; records.NO_FIRST_HITS otherwise); the other
     arguments are the records of records.py."""
@@ -602,5 +637,6 @@ def trace_chunk(p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, firs
             s = claim_next(nxt)
             if s >= work.n_slots:
                 break
-            trace_slot(s, p0, p1, work, inj, gas, wall, bvh, tallies, field, profile, first, stack, stack_t, hb_tri,
+            trace_slot(s, b0, b1, p0, p1, chunk, work, inj, gas, wall, bvh, tallies, field, profile, first, stack, stack_t,
+                       hb_tri,
                        hb_val, hit1, prof1, hb1_tri, hb1_val, acc1, cnt1)
