@@ -55,10 +55,9 @@ def test_handlers_put_back_and_ignored_signals_stay_ignored(tmp_path):
         signal.signal(signal.SIGHUP, before)
 
 
-STOP_WITHIN_S = 5.0  # docs/dsmc.md: kernel calls of about 0.25 s (api.CALL_S); the rest is slack for a busy host
+STOP_WITHIN_S = 5.0  # docs/dsmc.md: kernel calls of about 0.25 s (api.CALL_S), then ~1 s of interpreter shutdown
 
 
-@pytest.mark.slow
 def test_ctrl_c_stops_a_long_run_within_seconds(tmp_path):
     """Ctrl-C in the middle of a run of minutes (its progress bar, on a terminal, shows it tracing): exit 130
     within STOP_WITHIN_S, the one-line message, no output and no .vleo-stage-* directory left."""

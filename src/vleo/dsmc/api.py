@@ -66,7 +66,7 @@ MAX_SLOTS = 16  # work slots (fixed, so results do not depend on the thread coun
 SLOT_TALLY_BYTES = 64 * 2**20
 N_CHUNKS = 16  # chunks of a batch's particles whose sums are added to the tallies; fixed for the same reason
 # Each chunk is traced in kernel calls sized to take about CALL_S, so that Ctrl-C, which Python sees only
-# between two calls, stops a run within about a second. A call traces whole rows of batches (the j-th batch of
+# between two calls, is seen within about CALL_S. A call traces whole rows of batches (the j-th batch of
 # every slot) or a part of the chunk's particles of one row, so that every slot still runs its batches one after
 # another; a chunk's sums run on from call to call (trace.trace_slot): where the calls are cut changes no number.
 CALL_S = 0.25
