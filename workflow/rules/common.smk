@@ -114,6 +114,17 @@ def _mass_kg(wildcards):
     return float(entry.get("mass_kg", config["body"]["mass_kg"])) if entry else config["body"]["mass_kg"]
 
 
+def user_masses(bodies):
+    """{body id: custom_bodies.{name}.mass_kg} of the user bodies among `bodies` (the study's bodies keep
+    body.mass_kg): what the decay and stability rules pass to their tables."""
+    out = {}
+    for body in bodies:
+        entry = _user_entry(body)
+        if entry:
+            out[body] = float(entry.get("mass_kg", config["body"]["mass_kg"]))
+    return out
+
+
 def _label(wildcards):
     """Label of a user body in tables and figures (custom_bodies.{name}.label, default its name); '' otherwise."""
     entry = _user_entry(wildcards.body)

@@ -61,6 +61,7 @@ rule decay_scenario:
     params:
         cases=[(c.body, c.alpha_t, c.g) for c in DECAY_CASES],
         mass_kg=config["body"]["mass_kg"],
+        masses=user_masses(c.body for c in DECAY_CASES),
         eq4_altitude_km=config["lifetime"]["altitude_km"],
         decay=config["lifetime"]["decay"],
     script:

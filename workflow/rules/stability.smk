@@ -48,6 +48,7 @@ rule stability_table:
         dsmc=STABILITY_DSMC,
         stability=config["stability"],
         mass_kg=config["body"]["mass_kg"],
+        masses=user_masses(c.body for c in STABILITY_CASES),
         altitude_km=config["lifetime"]["altitude_km"],
         wall_temperature_K=config["body"]["wall_temperature_K"],
     script:

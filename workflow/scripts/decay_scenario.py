@@ -20,7 +20,7 @@ atm = Atmosphere.from_table(read_json(i.atmosphere))
 panels = read_panels(i.panels[0]) if i.panels else None
 models = decay_models(rows, atm, d["panel"], panels)
 out, results = scenario_rows(models, p.mass_kg, w.scenario, d["start_kms"], d["start_date"], d["reentry_km"],
-                             d["inclination_deg"], eq4_altitude_km=p.eq4_altitude_km)
+                             d["inclination_deg"], eq4_altitude_km=p.eq4_altitude_km, masses=p.masses)
 write_scenario(out, results, o.rows, o.curves)
 log.info("%d bodies x %d start altitudes, scenario %s, in %.1f s", len(rows), len(d["start_kms"]), w.scenario,
          time.perf_counter() - t0)

@@ -23,8 +23,8 @@ metas = {b: read_json(m) for b, m in zip(bodies, i.metas, strict=True)}
 atm = Atmosphere.from_table(read_json(i.atmosphere))
 dsmc = {(b, float(s), float(a)): read_json(path) for (b, s, a), path in zip(p.dsmc, i.dsmc, strict=True)}
 table, curves, dsmc_df = stability_table(cases, meshes, metas, atm, cfg, p.mass_kg, p.altitude_km,
-                                         p.wall_temperature_K, dsmc)
-roll = roll_table(cases, meshes, metas, atm, cfg, p.mass_kg, p.altitude_km, p.wall_temperature_K)
+                                         p.wall_temperature_K, dsmc, masses=p.masses)
+roll = roll_table(cases, meshes, metas, atm, cfg, p.mass_kg, p.altitude_km, p.wall_temperature_K, masses=p.masses)
 cg = cfg["cg"]
 cg_text = f"point {list(cg)} m" if isinstance(cg, (list, tuple)) else (
     "volume centroid of a uniform body" if float(cg) == 0 else f"volume centroid {float(cg):+g} % L along x")

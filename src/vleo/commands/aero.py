@@ -145,9 +145,13 @@ def run(args) -> int:
     cg = parse_point(args.cg, "--cg") if args.cg is not None else None
     check_references(args)
     atm = free_stream(args)
+    from vleo.geometry.mesh_checks import check_size
     from vleo.geometry.mesh_io import load_mesh
 
-    am = AeroMesh.from_mesh(load_mesh(args.mesh))
+    mesh = load_mesh(args.mesh)  # the checks and messages of `vleo dsmc` (vleo.geometry.mesh_checks)
+    size_warnings: list = []
+    check_size(mesh, f"mesh {args.mesh!r}", size_warnings)  # likely millimetres: warned as `vleo dsmc` warns
+    am = AeroMesh.from_mesh(mesh)
     warnings = []
     if cg is not None:
         lo, hi = am.bounds
@@ -156,6 +160,7 @@ def run(args) -> int:
                             f"{lo.tolist()} .. {hi.tolist()} m")
     for w in warnings:
         print(f"vleo aero: warning: {w}", file=sys.stderr)
+    warnings = size_warnings + warnings  # the size warning is printed already
 
     # --- compute, then write
     table = shared_wall_table(atm, surface) if args.model == "maxwell" else None  # once per surface in a process

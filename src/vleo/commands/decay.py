@@ -64,6 +64,8 @@ def run(args) -> int:
         ref_atm = Atmosphere.from_table(read_json(args.atmosphere))
     model, meta = load_body(args.body, args.alpha_t, args.g, args.panel_mesh, args.sentman_model, args.panel,
                             ref_atm)
+    for note in meta.get("notes", []):
+        print(f"vleo decay: note: {note}", file=sys.stderr)
     res = decay(model, args.mass, args.start_km, args.solar, args.start_date, args.reentry_km,
                 args.inclination_deg, corotating=args.corotating, max_years=args.max_years)
     summary = res.summary()

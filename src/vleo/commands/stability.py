@@ -67,9 +67,13 @@ def run(args) -> int:
     atm = free_stream(args)
     from vleo.aero import AeroMesh
     from vleo.aero.stability import resolve_cg, stability
+    from vleo.geometry.mesh_checks import check_size
     from vleo.geometry.mesh_io import load_mesh
 
-    am = AeroMesh.from_mesh(load_mesh(args.mesh))
+    mesh = load_mesh(args.mesh)  # the checks and messages of `vleo dsmc` (vleo.geometry.mesh_checks)
+    size_warnings: list = []
+    check_size(mesh, f"mesh {args.mesh!r}", size_warnings)  # likely millimetres: warned as `vleo dsmc` warns
+    am = AeroMesh.from_mesh(mesh)
     import warnings as _w
 
     with _w.catch_warnings():
@@ -79,6 +83,7 @@ def run(args) -> int:
                        shading=args.shading, a_ref_m2=args.a_ref, l_ref_m=args.l_ref)
     for w in warnings:
         print(f"vleo stability: warning: {w}", file=sys.stderr)
+    warnings = size_warnings + list(warnings)  # the size warning is printed already
 
     # --- write
     import pandas as pd
@@ -92,7 +97,7 @@ def run(args) -> int:
                **st.summary(), "range_deg": rng, "step_deg": step, "curves_csv": csv.name,
                "sign_convention": "vleo.physics.frames; cm_alpha = dC_pitch/dchi, cn_beta = -dC_yaw/dbeta per rad, "
                                   "positive = restoring (stable); static margin = (neutral point - CG) / L",
-               "vleo_version": __version__, "wall_s": time.perf_counter() - t0}
+               "warnings": warnings, "vleo_version": __version__, "wall_s": time.perf_counter() - t0}
     write_json(out, summary)
     print(f"{Path(args.mesh).name}: {st.verdict}; C_m_alpha {st.cm_alpha_per_rad:+.4g}/rad, C_n_beta "
           f"{st.cn_beta_per_rad:+.4g}/rad, neutral point x = {st.cp_x_m:.4g} m, static margin "

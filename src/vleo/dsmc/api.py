@@ -91,6 +91,13 @@ class RunSettings:
     alpha_n: float | None = None  # None for the Maxwell wall
     sigma_t: float | None = None
     variance_reduction: dict = dc_field(default_factory=lambda: {"techniques": []})
+    # provenance: the free stream the run flew (Atmosphere.as_table) and the units of the mesh and the outputs
+    atmosphere: dict | None = None
+    units: dict = dc_field(default_factory=lambda: dict(UNITS))
+
+
+UNITS = {"mesh": "m", "length": "m", "area": "m^2", "force": "N", "moment": "N m", "temperature": "K",
+         "velocity": "m/s", "number_density": "1/m^3", "angle": "deg"}
 
 
 @dataclass
@@ -119,6 +126,7 @@ _JSON_KEYS = ("drag_N", "drag_stderr_N", "lift_N", "lift_stderr_N", "force_N", "
 _JSON_KEYS_SIDESLIP = ("sideslip_deg", "side_N", "side_stderr_N", "cs")
 _JSON_KEYS_WALL = ("wall_model", "alpha_n", "sigma_t")  # alpha_t, g: null for CLL; alpha_n, sigma_t: null for Maxwell
 _JSON_KEYS_VR = ("variance_reduction",)  # {"techniques": [...], pilot and strata facts}: docs/dsmc.md
+_JSON_KEYS_PROVENANCE = ("atmosphere", "units")  # the free stream flown and the units (vleo.orbit.provenance)
 
 
 @dataclass
@@ -186,6 +194,7 @@ class DsmcResult:
         out |= {k: plain(getattr(self, k)) for k in _JSON_KEYS_SIDESLIP}
         out |= {k: getattr(self, k) for k in _JSON_KEYS_WALL}
         out |= {k: getattr(self, k) for k in _JSON_KEYS_VR}
+        out |= {k: getattr(self, k) for k in _JSON_KEYS_PROVENANCE}
         return out
 
 
@@ -603,7 +612,7 @@ def run_dsmc(mesh, atm: Atmosphere, surface, n_particles: int, seed: int = 0, at
         injection={"faces": inject_faces, "box_lo_m": box.lo.tolist(), "box_hi_m": box.hi.tolist(),
                    "molecules_per_s": float(flux.sum()), "groups": len(inj.grp_species)},
         wall_model=surface.model, alpha_n=coefficients["alpha_n"], sigma_t=coefficients["sigma_t"],
-        variance_reduction=vr_facts)
+        variance_reduction=vr_facts, atmosphere=atm.as_table())
     res = _reduce(tm, atm, bvh, frame, a_ref_m2, tallies, field_rec, profile_rec, prof_edges, settings, t_start,
                   trace_s, face_groups)
     if first_hits:

@@ -26,7 +26,10 @@ def projected_area(mesh: trimesh.Trimesh, direction) -> float:
 
     # rotate the flow direction onto z and take the exact 2D union of the projected triangles
     rot = trimesh.geometry.align_vectors(u, [0.0, 0.0, 1.0])[:3, :3]
-    verts = mesh.vertices @ rot.T
+    from vleo.geometry.mesh_checks import far_offset
+
+    v = np.asarray(mesh.vertices, float)
+    verts = (v - far_offset(v)) @ rot.T  # translation invariant: a far body moved near the origin (float32 below)
     m = manifold3d.Manifold(manifold3d.Mesh(vert_properties=np.asarray(verts, np.float32),
                                             tri_verts=np.asarray(mesh.faces, np.uint32)))
     if m.status() != manifold3d.Error.NoError:

@@ -12,14 +12,17 @@ import trimesh
 
 from vleo.errors import VleoInputError
 from vleo.geometry.convexity import is_convex
+from vleo.geometry.mesh_checks import far_offset
 from vleo.io import atomic_path, write_json
 
 
 def projected_area(mesh: trimesh.Trimesh) -> float:
     """Area (m^2) of the body's shadow on the y-z plane (flow along +x): the exact union of the projected
     triangles, computed by manifold3d's projection with the positive fill rule (holes, e.g. a ring's
-    bore, stay open)."""
-    v = np.asarray(mesh.vertices, dtype=float)[:, [1, 2, 0]]  # (x, y, z) -> (y, z, x): x becomes z
+    bore, stay open). Translation invariant: a body far from the origin is moved near it first
+    (`vleo.geometry.mesh_checks.far_offset`; zero for the study's bodies)."""
+    v = np.asarray(mesh.vertices, dtype=float)
+    v = (v - far_offset(v))[:, [1, 2, 0]]  # a far body moved near the origin first (float32); (y, z, x): x becomes z
     man = m3d.Manifold(m3d.Mesh(vert_properties=v.astype(np.float32), tri_verts=mesh.faces.astype(np.uint32)))
     if man.status() != m3d.Error.NoError:
         raise VleoInputError(f"mesh is not a valid solid for projection: {man.status()}")

@@ -36,6 +36,7 @@ import numpy as np
 import trimesh
 
 from vleo.errors import VleoInputError
+from vleo.geometry.mesh_checks import DEGENERATE_REL_AREA, ZERO_VOLUME_REL  # the rules of every command's meshes
 from vleo.geometry.meshinfo import mesh_info
 
 USER_PREFIX = "user-"
@@ -47,8 +48,6 @@ MAX_SIZE_M = 50.0  # a larger satellite is almost certainly a file in millimetre
 MIN_SIZE_M = 5e-3  # a smaller one is almost certainly a file in metres read as millimetres
 FINE_MESH_FACES = 1_000_000
 BYTES_PER_FACE = 1200  # about: trimesh's arrays and caches, the BVH and the DSMC's per-slot triangle tallies
-DEGENERATE_REL_AREA = 1e-14  # triangle area / (bounding-box diagonal)^2 below which a triangle is degenerate
-ZERO_VOLUME_REL = 1e-9  # |volume| / bounding-box volume below which the body has no volume
 FORMATS = (".stl", ".obj", ".ply")
 # signed permutations (new coordinate i = sign_i * old[index_i]): the smallest turn taking `axis` to +x
 AXIS_TURNS = {

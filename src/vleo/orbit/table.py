@@ -76,7 +76,15 @@ def load_body(path, alpha_t=None, g=None, panel_mesh=None, sentman_model: str = 
         if meta["alpha_t"] is None or meta["g"] is None:
             raise VleoInputError("a scaled panel model needs alpha_t and g (in the result or given)")
         surface = Surface(meta["alpha_t"], meta["g"], float(data.get("wall_temperature_K", 300.0)))
+        from vleo.orbit.provenance import check_atmosphere
+        from vleo.physics.atmosphere import Atmosphere
+
+        atm_used = reference_atm if reference_atm is not None else Atmosphere.paper_350km()
+        what = "the atmosphere the panel model is scaled at" if reference_atm is not None else \
+            "the paper's 350 km free stream (the default of the scaling; give --atmosphere for another)"
+        meta["notes"] = check_atmosphere(data, atm_used, repr(str(path)), what)
         mesh = _load_mesh(panel_mesh)
+        meta["warnings"] = _size_warnings(mesh, panel_mesh)
         if panel == "aero":
             from vleo.orbit.aero_drag import dsmc_scaled_aero
 
@@ -89,27 +97,29 @@ def load_body(path, alpha_t=None, g=None, panel_mesh=None, sentman_model: str = 
     if path.suffix.lower() in MESH_SUFFIXES:
         if alpha_t is None or g is None:
             raise VleoInputError("a mesh body needs --alpha-t and --g for its panel model")
-        model = _panel_model(_load_mesh(path), Surface(float(alpha_t), float(g)), panel, sentman_model)
+        mesh = _load_mesh(path)
+        warnings = _size_warnings(mesh, path)
+        model = _panel_model(mesh, Surface(float(alpha_t), float(g)), panel, sentman_model)
         return model, {"body": path.stem, "alpha_t": float(alpha_t), "g": float(g), "source": str(path),
-                       "panel": panel, "scale": 1.0}
+                       "panel": panel, "scale": 1.0, "warnings": warnings}
     raise VleoInputError(f"body must be a RESULT.json or a mesh ({', '.join(MESH_SUFFIXES)}), got {str(path)!r}")
 
 
+def _size_warnings(mesh, path) -> list:
+    """The size warning of `vleo dsmc` (a body larger than a satellite: a file in millimetres?), printed and kept."""
+    from vleo.geometry.mesh_checks import check_size
+
+    warnings: list = []
+    check_size(mesh, f"mesh {str(path)!r}", warnings)
+    return warnings
+
+
 def _load_mesh(path):
-    import trimesh
+    """A decay body's mesh, read and checked as every command reads one (`vleo.geometry.mesh_io.load_mesh`: the
+    checks and messages of `vleo dsmc`, vleo.geometry.mesh_checks), with the convexity recorded beside a study STL."""
+    from vleo.geometry.mesh_io import load_mesh
 
-    path = Path(path)
-    if not path.is_file():
-        raise VleoInputError(f"mesh {str(path)!r} not found")
-    try:
-        mesh = trimesh.load(path, force="mesh")
-    except Exception as exc:  # noqa: BLE001 (trimesh raises many kinds)
-        raise VleoInputError(f"cannot read mesh {str(path)!r}: {exc}") from None
-    if len(mesh.faces) == 0:
-        raise VleoInputError(f"mesh {str(path)!r} has no triangles")
-    from vleo.geometry.convexity import with_recorded_convexity
-
-    return with_recorded_convexity(mesh, path)
+    return load_mesh(path)
 
 
 def decay_table(bodies: dict, scenarios=("low", "moderate", "high"), start_kms=(350.0,), reference=None,

@@ -47,7 +47,10 @@ def aero_vs_dsmc_table(cases, atm: Atmosphere, wall_temperature_K: float) -> pd.
     from vleo.geometry.mesh_io import load_mesh
 
     tables, meshes, rows = {}, {}, []
+    from vleo.orbit.provenance import check_atmosphere
+
     for case_id, body_id, mesh, a_ref, res in cases:
+        check_atmosphere(res, atm, f"the DSMC result of case {case_id}", "the atmosphere of the panel model")
         alpha, g, aoa = float(res["alpha_t"]), float(res["g"]), float(res.get("aoa_deg", 0.0))
         surface = Surface(alpha, g, wall_temperature_K)
         key = (alpha, g)

@@ -17,6 +17,11 @@ COLUMNS = ["body", "kind", "alpha_t", "g", "scenario", "start_km", "reentry_km",
 CYCLE_END_MARGIN_S = 62 * 86400.0  # the last MSIS and C_D A blocks reach up to 60 days past the time reached
 
 
+def body_mass(masses: dict | None, body: str, default_kg: float) -> float:
+    """A body's own mass (`masses`: {body: kg}, the user bodies' custom_bodies.<name>.mass_kg), else the study's."""
+    return float((masses or {}).get(body, default_kg))
+
+
 def decay_cases(cases: list[Case]) -> list[Case]:
     """The aligned (zero-attitude) cases: each design at its surface, the reference at each surface, the rings
     at theirs (the grid's order, without duplicates)."""
@@ -83,7 +88,11 @@ def decay_models(rows, atm, panel: str = "aero", panels: dict | None = None) -> 
             state, t_w = panels[key]
             from vleo.io import read_json
 
-            t_dsmc = float(read_json(res_json).get("wall_temperature_K", 300.0))  # as load_body's surface
+            data = read_json(res_json)
+            from vleo.orbit.provenance import check_atmosphere
+
+            meta["notes"] = check_atmosphere(data, atm, repr(str(res_json)), "the study's atmosphere")
+            t_dsmc = float(data.get("wall_temperature_K", 300.0))  # as load_body's surface
             if t_dsmc != t_w:
                 raise VleoInputError(f"{res_json}: wall temperature {t_dsmc!r} K, the decay panels have {t_w!r} K")
             surface = Surface(meta["alpha_t"], meta["g"], t_w)
@@ -97,10 +106,12 @@ def decay_models(rows, atm, panel: str = "aero", panels: dict | None = None) -> 
 
 
 def scenario_rows(models, mass_kg: float, scenario_name: str, start_kms, start_date: str, reentry_km: float,
-                  inclination_deg: float, eq4_altitude_km: float = 350.0, **decay_kw) -> tuple:
+                  inclination_deg: float, eq4_altitude_km: float = 350.0, masses: dict | None = None,
+                  **decay_kw) -> tuple:
     """Every body of `models` (`decay_models`) flown under one scenario from each start altitude. Returns
     (rows: list of dicts, the table's columns without the reference comparisons, in the order start
-    altitude, body; {(body, alpha_t, g, scenario, start_km): DecayResult}). The scenarios are independent
+    altitude, body; {(body, alpha_t, g, scenario, start_km): DecayResult}). `masses` ({body: kg}, the user bodies'
+    custom_bodies.<name>.mass_kg) overrides `mass_kg` body by body. The scenarios are independent
     (each has its own atmosphere cache), so a study may run them in separate processes."""
     from vleo.orbit.decay import YEAR_S, decay
     from vleo.orbit.solar import parse_date
@@ -108,6 +119,7 @@ def scenario_rows(models, mass_kg: float, scenario_name: str, start_kms, start_d
     from vleo.physics.lifetime import lifetime_days
 
     scen = make_scenario(scenario_name)
+    default_mass = mass_kg
     out, results = [], {}
     max_years = float(decay_kw.pop("max_years", 30.0))
     years = max_years
@@ -116,6 +128,7 @@ def scenario_rows(models, mass_kg: float, scenario_name: str, start_kms, start_d
         years = min(years, left / YEAR_S)
     for start_km in map(float, start_kms):
         for body, alpha_t, g, model, meta in models:
+            mass_kg = body_mass(masses, body, default_mass)
             r = decay(model, mass_kg, start_km, scen, start_date, reentry_km, inclination_deg,
                       max_years=years, **decay_kw)
             results[(body, alpha_t, g, scen.name, start_km)] = r

@@ -78,11 +78,23 @@ def _body_facts(body: str) -> dict:
             "objective": p["objective"]}
 
 
+def _body_cg_args(body: str, metas: dict, cg):
+    """A user body's own CG (custom_bodies.<name>.cg, in its mesh sidecar as cg_m with cg_source "config"), else
+    config stability.cg (`_cg_args`)."""
+    meta = metas.get(body) or {}
+    if meta.get("cg_source") == "config" and meta.get("cg_m") is not None:
+        return {"cg": np.asarray(meta["cg_m"], float)}
+    return _cg_args(cg)
+
+
 def stability_table(cases, meshes: dict, metas: dict, atm, stab_cfg: dict, mass_kg: float, altitude_km: float,
-                    wall_temperature_K: float = 300.0, dsmc: dict | None = None):
+                    wall_temperature_K: float = 300.0, dsmc: dict | None = None, masses: dict | None = None):
     """(table, curves, dsmc_rows): one row per BodyCase; curves = pitch/yaw databases (long format);
     dsmc_rows = one row per DSMC check. meshes: body -> mesh (path, trimesh or AeroMesh), metas: body ->
-    mesh facts (a_ref_m2); dsmc: (body, surface, chi) -> DSMC result dict (JSON of the dsmc rule)."""
+    mesh facts (a_ref_m2; a user body's cg_m); dsmc: (body, surface, chi) -> DSMC result dict (JSON of the dsmc rule);
+    masses: {body: kg} of the user bodies (custom_bodies.<name>.mass_kg), overriding `mass_kg` for them."""
+    from vleo.study.decay_lifetimes import body_mass
+
     tables, prepared, rows, curves = {}, {}, [], []
     results = {}
     for case in cases:
@@ -95,10 +107,10 @@ def stability_table(cases, meshes: dict, metas: dict, atm, stab_cfg: dict, mass_
         am = prepared[case.body]
         a_ref = float(metas[case.body]["a_ref_m2"]) if case.body in metas else None
         st = stability(am, atm, surface, range_deg=stab_cfg["range_deg"], step_deg=stab_cfg["step_deg"],
-                       table=tables[key], a_ref_m2=a_ref, **_cg_args(stab_cfg["cg"]))
+                       table=tables[key], a_ref_m2=a_ref, **_body_cg_args(case.body, metas, stab_cfg["cg"]))
         results[case.key] = st
         s = st.summary()
-        beta = ballistic_coefficient(mass_kg, st.cd0, st.a_ref_m2)
+        beta = ballistic_coefficient(body_mass(masses, case.body, mass_kg), st.cd0, st.a_ref_m2)
         row = {"body": case.body, **_body_facts(case.body), "alpha_t": case.surface, "g": case.surface,
                "cg_x_m": s["cg_x_m"], "cg_source": s["cg_source"], "centroid_x_m": s["centroid_x_m"],
                "cp_x_m": s["cp_x_m"], "cp_x_yaw_m": s["cp_x_yaw_m"], "static_margin_pct_L": s["static_margin_pct_L"],
@@ -165,10 +177,12 @@ def stability_table(cases, meshes: dict, metas: dict, atm, stab_cfg: dict, mass_
     return table, curves, dsmc_df
 
 
-def roll_table(cases, meshes, metas, atm, stab_cfg, mass_kg, altitude_km, wall_temperature_K=300.0):
+def roll_table(cases, meshes, metas, atm, stab_cfg, mass_kg, altitude_km, wall_temperature_K=300.0, masses=None):
     """Drag, transverse force and lifetime of the non-axisymmetric shapes (b), (c) at every total angle and
     roll orientation (config stability.roll_total_deg, roll_deg); dlifetime_vs_roll0_pct against roll 0
-    at the same total angle."""
+    at the same total angle. masses: {body: kg} of the user bodies, as in `stability_table`."""
+    from vleo.study.decay_lifetimes import body_mass
+
     frames = []
     tables = {}
     for case in cases:
@@ -183,7 +197,7 @@ def roll_table(cases, meshes, metas, atm, stab_cfg, mass_kg, altitude_km, wall_t
         df = roll_sweep(meshes[case.body], atm, surface, stab_cfg["roll_total_deg"], stab_cfg["roll_deg"],
                         table=tables[key], a_ref_m2=a_ref)
         a = a_ref if a_ref is not None else AeroMesh.from_mesh(meshes[case.body]).frontal_area_m2
-        df["lifetime_panel_d"] = lifetime_days(ballistic_coefficient(mass_kg, df["cd"].to_numpy(), a), altitude_km)
+        df["lifetime_panel_d"] = lifetime_days(ballistic_coefficient(body_mass(masses, case.body, mass_kg), df["cd"].to_numpy(), a), altitude_km)
         base = df[df["roll_deg"] == df["roll_deg"].min()].set_index("total_deg")
         life0 = df["total_deg"].map(base["lifetime_panel_d"])
         df["dlifetime_vs_roll0_pct"] = 100.0 * (df["lifetime_panel_d"] / life0 - 1.0)
