@@ -40,6 +40,22 @@ class AeroMesh:
     length_x_m: float  # extent along x: default L_ref
     _intersector: object = field(default=None, repr=False)
     _samples: dict = field(default_factory=dict, repr=False)
+    _local: object = field(default=None, repr=False)
+
+    @property
+    def local_mesh(self) -> tuple[trimesh.Trimesh, np.ndarray]:
+        """The mesh moved near the origin when it lies far out (`vleo.geometry.mesh_checks.far_offset`), and the
+        offset: the ray tests run in float32 (Embree), which a body 1e6 m out loses to rounding."""
+        if self._local is None:
+            from vleo.geometry.mesh_checks import far_offset
+
+            shift = far_offset(self.mesh.vertices)
+            local = self.mesh
+            if shift.any():
+                local = self.mesh.copy()
+                local.apply_translation(-shift)
+            self._local = (local, shift)
+        return self._local
 
     @classmethod
     def from_mesh(cls, mesh) -> AeroMesh:
@@ -59,13 +75,16 @@ class AeroMesh:
     @property
     def intersector(self):
         if self._intersector is None:
-            self._intersector = ray_intersector(self.mesh)
+            self._intersector = ray_intersector(self.local_mesh[0])
         return self._intersector
 
     def samples(self, per_edge: int):
-        """Shading sample points and lifted ray origins, per panel (cached per sample count)."""
+        """Shading sample points (where the body lies) and lifted ray origins (in the frame of `intersector`,
+        `local_mesh`), per panel (cached per sample count)."""
         if per_edge not in self._samples:
-            self._samples[per_edge] = panel_samples(self.mesh, per_edge)
+            local, shift = self.local_mesh
+            pts, lifted = panel_samples(local, per_edge)
+            self._samples[per_edge] = (pts + shift if shift.any() else pts, lifted)
         return self._samples[per_edge]
 
     @property

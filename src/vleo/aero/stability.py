@@ -64,7 +64,8 @@ def resolve_cg(mesh, cg=None, offset_pct_L: float | None = None):
         p = am.volume_centroid_m + np.array([off / 100.0 * am.length_x_m, 0.0, 0.0])
         source = "volume centroid" if off == 0 else f"volume centroid {float(off):+g} % L along x"
     warn = []
-    if not bool(am.mesh.contains(p[None, :])[0]):
+    local, shift = am.local_mesh  # trimesh's contains casts rays in float32 (Embree): a far body near the origin
+    if not bool(local.contains((p - shift)[None, :])[0]):
         warn.append(f"CG {np.round(p, 6).tolist()} m lies outside the body (a what-if; results are given)")
         for w in warn:
             _warnings.warn(w, stacklevel=2)
@@ -113,6 +114,7 @@ class Stability:
     cg_source: str
     volume_centroid_m: np.ndarray
     length_m: float
+    nose_x_m: float  # the body's most upstream x (0 for the study's bodies): the origin of the "% L from the nose"
     a_ref_m2: float
     l_ref_m: float
     q_Pa: float
@@ -183,7 +185,7 @@ class Stability:
             "static_margin_pitch_pct_L": self.static_margin_pitch_pct_L,
             "static_margin_yaw_pct_L": self.static_margin_yaw_pct_L,
             "cg_aft_limit_x_m": self.cg_aft_limit_x_m,
-            "cg_aft_limit_pct_L": 100.0 * self.cg_aft_limit_x_m / self.length_m,
+            "cg_aft_limit_pct_L": 100.0 * (self.cg_aft_limit_x_m - self.nose_x_m) / self.length_m,
             "cg_shift_needed_pct_L": self.cg_shift_needed_pct_L,
             "cm_alpha_per_rad": self.cm_alpha_per_rad, "cn_beta_per_rad": self.cn_beta_per_rad,
             "stiffness_Nm_per_rad": self.stiffness_pitch_Nm_per_rad,
@@ -224,6 +226,7 @@ def stability(mesh, atm, surface, cg=None, offset_pct_L: float | None = None, ra
     t_b, u_b = _trims(yaw["sideslip_deg"].to_numpy(), yaw["my_Nm"].to_numpy(), -1, zero)
     return Stability(
         cg_m=cg_m, cg_source=source, volume_centroid_m=am.volume_centroid_m, length_m=am.length_x_m,
+        nose_x_m=float(am.bounds[0, 0]),
         a_ref_m2=zero_att.a_ref_m2, l_ref_m=zero_att.l_ref_m, q_Pa=zero_att.q_Pa, convex=am.convex,
         cm_alpha_per_rad=float(dmz / qal), cn_beta_per_rad=float(-dmy / qal),
         stiffness_pitch_Nm_per_rad=float(dmz), stiffness_yaw_Nm_per_rad=float(-dmy),

@@ -100,7 +100,13 @@ def run(args) -> int:
                "warnings": warnings, "vleo_version": __version__, "wall_s": time.perf_counter() - t0}
     write_json(out, summary)
     print(f"{Path(args.mesh).name}: {st.verdict}; C_m_alpha {st.cm_alpha_per_rad:+.4g}/rad, C_n_beta "
-          f"{st.cn_beta_per_rad:+.4g}/rad, neutral point x = {st.cp_x_m:.4g} m, static margin "
+          f"{st.cn_beta_per_rad:+.4g}/rad, neutral point x = {st.cp_x_m:.{_digits(st)}g} m, static margin "
           f"{st.static_margin_pct_L:+.3g} % L, stiffness {st.stiffness_pitch_Nm_per_rad:.3g} N m/rad, "
           f"max |C_roll| {st.max_abs_c_roll:.2g} -> {out}")
     return 0
+
+
+def _digits(st) -> int:
+    """Significant digits that show the neutral point to 1e-4 of the body's length wherever the body lies."""
+    reach = max(abs(st.cp_x_m), st.length_m) if np.isfinite(st.cp_x_m) else st.length_m
+    return max(4, int(np.ceil(np.log10(reach / st.length_m))) + 4)
