@@ -63,7 +63,7 @@ def run(args) -> int:
             raise VleoInputError(f"atmosphere file {args.atmosphere!r} not found")
         ref_atm = Atmosphere.from_table(read_json(args.atmosphere))
     model, meta = load_body(args.body, args.alpha_t, args.g, args.panel_mesh, args.sentman_model, args.panel,
-                            ref_atm)
+                            ref_atm, reference_name=f"--atmosphere {args.atmosphere!r}")
     for note in meta.get("notes", []):
         print(f"vleo decay: note: {note}", file=sys.stderr)
     res = decay(model, args.mass, args.start_km, args.solar, args.start_date, args.reentry_km,

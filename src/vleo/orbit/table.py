@@ -41,7 +41,7 @@ def _panel_model(mesh, surface, panel, sentman_model):
 
 
 def load_body(path, alpha_t=None, g=None, panel_mesh=None, sentman_model: str = "sentman", panel: str = "aero",
-              reference_atm=None):
+              reference_atm=None, reference_name: str | None = None):
     """(DragModel, meta) from a `vleo dsmc` RESULT.json or a closed mesh (metres, flow along +x).
 
     panel: "aero" (default; the exact panel model of the DSMC's wall, `vleo.orbit.aero_drag.AeroPanel`) or
@@ -49,7 +49,8 @@ def load_body(path, alpha_t=None, g=None, panel_mesh=None, sentman_model: str = 
     RESULT.json alone: its C_D A as a constant. RESULT.json + panel_mesh: the panel model on that mesh scaled
     to the DSMC C_D A at `reference_atm` (default: the paper's 350 km free stream; the workflow passes the
     study's results/atmosphere.json), so non-convex bodies keep their multiple reflections. Mesh: the panel
-    model at alpha_t, g (both required). meta = {body, alpha_t, g, source, panel, scale}."""
+    model at alpha_t, g (both required). meta = {body, alpha_t, g, source, panel, scale}. reference_name: how messages
+    name `reference_atm` (e.g. "--atmosphere 'atm.json'")."""
     from vleo.walls import Surface
 
     if panel not in PANELS:
@@ -80,7 +81,7 @@ def load_body(path, alpha_t=None, g=None, panel_mesh=None, sentman_model: str = 
         from vleo.physics.atmosphere import Atmosphere
 
         atm_used = reference_atm if reference_atm is not None else Atmosphere.paper_350km()
-        what = "the atmosphere the panel model is scaled at" if reference_atm is not None else \
+        what = f"{reference_name or 'the atmosphere'} (the panel model's scaling)" if reference_atm is not None else \
             "the paper's 350 km free stream (the default of the scaling; give --atmosphere for another)"
         meta["notes"] = check_atmosphere(data, atm_used, repr(str(path)), what)
         mesh = _load_mesh(panel_mesh)

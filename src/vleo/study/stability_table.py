@@ -110,7 +110,8 @@ def stability_table(cases, meshes: dict, metas: dict, atm, stab_cfg: dict, mass_
                        table=tables[key], a_ref_m2=a_ref, **_body_cg_args(case.body, metas, stab_cfg["cg"]))
         results[case.key] = st
         s = st.summary()
-        beta = ballistic_coefficient(body_mass(masses, case.body, mass_kg), st.cd0, st.a_ref_m2)
+        body_kg = body_mass(masses, case.body, mass_kg)
+        beta = ballistic_coefficient(body_kg, st.cd0, st.a_ref_m2)
         row = {"body": case.body, **_body_facts(case.body), "alpha_t": case.surface, "g": case.surface,
                "cg_x_m": s["cg_x_m"], "cg_source": s["cg_source"], "centroid_x_m": s["centroid_x_m"],
                "cp_x_m": s["cp_x_m"], "cp_x_yaw_m": s["cp_x_yaw_m"], "static_margin_pct_L": s["static_margin_pct_L"],
@@ -125,7 +126,7 @@ def stability_table(cases, meshes: dict, metas: dict, atm, stab_cfg: dict, mass_
                "trim_aoa_deg": ";".join(f"{v:g}" for v in s["trim_aoa_deg"]),
                "trim_sideslip_deg": ";".join(f"{v:g}" for v in s["trim_sideslip_deg"]),
                "max_abs_c_roll": s["max_abs_c_roll"], "max_abs_mx_Nm": s["max_abs_mx_Nm"], "cd0": s["cd0"],
-               "drag0_N": s["drag0_N"], "lifetime_panel_d": float(lifetime_days(beta, altitude_km)),
+               "drag0_N": s["drag0_N"], "mass_kg": body_kg, "lifetime_panel_d": float(lifetime_days(beta, altitude_km)),
                "a_ref_m2": s["a_ref_m2"], "l_ref_m": s["l_ref_m"], "length_m": s["length_m"],
                "convex": s["convex"], "warnings": "; ".join(s["warnings"])}
         rows.append(row)
