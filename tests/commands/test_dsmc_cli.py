@@ -45,6 +45,32 @@ def test_dsmc_cli_writes_contract_json(stl, tmp_path):
     assert prof["area_m2"][0] > prof["area_m2"][1]  # the front slice holds the nose disc
 
 
+# The keys of `vleo dsmc`'s JSON before the provenance keys (issue 41), in their order: a reader of those results
+# must read every later one (docs/dsmc.md: keys are only appended)
+EARLIER_KEYS = [
+    "drag_N", "drag_stderr_N", "lift_N", "lift_stderr_N", "force_N", "force_stderr_N", "moment_Nm",
+    "moment_stderr_Nm", "moment_point_m", "cd", "cd_stderr", "cl", "cda_m2", "cda_stderr_m2", "a_ref_m2", "heat_W",
+    "n_particles", "batches", "seed", "threads", "alpha_t", "g", "wall_temperature_K", "aoa_deg", "species",
+    "species_drag_N", "knudsen", "mean_free_path_m", "length_m", "hits", "reflection_cap", "reflection_cap_hits",
+    "leaked_particles", "lost_particles", "max_rel_speed_change", "injection", "wall_s", "trace_s", "n_triangles",
+    "convex_shortcut", "speed_conservation", "sideslip_deg", "side_N", "side_stderr_N", "cs", "wall_model",
+    "alpha_n", "sigma_t", "variance_reduction"]
+
+
+def test_json_keys_only_grow(stl, tmp_path):
+    """The earlier keys first, in their order and with their meaning (species: the list flown), then the provenance
+    keys, then what the command adds (the mesh, the paths it wrote, the warnings)."""
+    out = tmp_path / "r.json"
+    assert main(["dsmc", str(stl / "body.stl"), "--alpha-t", "0.95", "--g", "0.95", "--particles", "20000",
+                 "--seed", "1", "--species", "O,N2", "--threads", "1", "--no-progress", "--profile-out",
+                 str(tmp_path / "p.csv"), "--out", str(out)]) == 0
+    r = json.loads(out.read_text())
+    assert list(r) == EARLIER_KEYS + ["atmosphere", "units", "mesh", "profile_out", "warnings"]
+    assert r["species"] == ["O", "N2"] and list(r["atmosphere"]["number_density_m3"]) == ["O", "N2"]
+    assert r["units"]["mesh"] == "m" and r["units"]["force"] == "N"
+    assert r["cda_m2"] == pytest.approx(r["cd"] * r["a_ref_m2"], rel=1e-12)
+
+
 def test_species_and_a_ref_options(stl, tmp_path):
     out = tmp_path / "r.json"
     assert main(["dsmc", str(stl / "body.stl"), "--alpha-t", "1", "--g", "1", "--particles", "20000",

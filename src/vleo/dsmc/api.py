@@ -180,7 +180,8 @@ class DsmcResult:
 
     def to_dict(self) -> dict:
         """JSON-ready: the contract keys (unchanged since before sideslip), `speed_conservation`, the
-        sideslip keys, then the wall-model keys (wall_model, alpha_n, sigma_t)."""
+        sideslip keys, the wall-model keys (wall_model, alpha_n, sigma_t), `variance_reduction`, then the
+        provenance keys (atmosphere, units). Keys are only appended, never renamed or removed (docs/dsmc.md)."""
         def plain(v):
             return v.tolist() if isinstance(v, np.ndarray) else v
 
