@@ -15,15 +15,23 @@ import sys
 # (docs/speed.md, *Threads*); a user's own setting wins
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-from vleo import __version__, commands  # noqa: E402
+from vleo import __version__, commands, preflight  # noqa: E402
 from vleo.errors import VleoInputError
+
+
+class CommandParser(argparse.ArgumentParser):
+    """A sub-command's parser: a bad option is one line, `vleo CMD: error: ...` (exit 2), like every other
+    input error; `vleo CMD --help` has the usage."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message} (see `{self.prog} --help`)\n")
 
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="vleo", description=__doc__.split("\n")[0] if __doc__ else None)
     parser.description = "Low-drag VLEO satellite design: atmosphere, optimisation, meshing, DSMC, lifetime."
     parser.add_argument("--version", action="version", version=f"vleo {__version__}")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=CommandParser)
     for info in sorted(pkgutil.iter_modules(commands.__path__), key=lambda m: m.name):
         module = importlib.import_module(f"{commands.__name__}.{info.name}")
         if hasattr(module, "add_parser"):
@@ -37,8 +45,10 @@ def main(argv=None) -> int:
     if not getattr(args, "func", None):
         parser.print_help()
         return 0
-    _check_single_values(parser, args)
+    sub = _subparser(parser, args)
+    _check_single_values(sub, args)
     try:
+        preflight.check_parsed(sub, args)  # every option's declared limits, before the command runs
         return int(args.func(args) or 0)
     except VleoInputError as exc:
         print(f"vleo {args.command}: error: {plain_message(exc)}", file=sys.stderr)
@@ -48,9 +58,12 @@ def main(argv=None) -> int:
         return 130
 
 
-def _check_single_values(parser, args) -> None:
+def _subparser(parser, args) -> argparse.ArgumentParser:
+    return next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction)).choices[args.command]
+
+
+def _check_single_values(sub, args) -> None:
     """argparse turns `--opt=--` into an empty list; a one-value option must hold one value (exit 2)."""
-    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction)).choices[args.command]
     for action in sub._actions:
         if action.nargs is None and action.dest != "help" and isinstance(getattr(args, action.dest, None), list):
             sub.error(f"argument {'/'.join(action.option_strings) or action.dest}: expected one value")

@@ -4,107 +4,98 @@ CLI: exit code 2, a message naming the option, no traceback, no output file (any
 itself a failure: the checks come first). Config: the schema or the cross-checks reject the value with a
 message naming the key, as `snakemake -n` would show it."""
 
+import argparse
 import copy
 import functools
+import importlib
+import pkgutil
 import random
+import subprocess
+import sys
 from pathlib import Path
 
-import numba
 import pytest
 import trimesh
 import yaml
 from snakemake.utils import validate
 
+import vleo.commands
 import vleo.dsmc
-from vleo.cli import main
+from vleo import preflight
+from vleo.cli import build_parser, main
 from vleo.runtime.config_check import check_config
 
 ROOT = Path(__file__).resolve().parents[2]
 SCHEMA = str(ROOT / "workflow/schemas/config.schema.yaml")
 SEED = 20261215
-NUMERIC_JUNK = ["nan", "inf", "-inf", "abc", "", "1e400", "--", "0x1p3"]
 
-# option: (kind, lo, hi, lo_open, hi_open) for numbers; ("str", [bad values]) for the rest
-F, INT = "float", "int"
-OPTIONS = {
-    "atmosphere": {
-        "--altitude-km": (F, 0, 1000, True, False), "--lat": (F, -90, 90, False, False),
-        "--lon": (F, -360, 360, False, False), "--f107": (F, 0, 1000, True, False),
-        "--f107a": (F, 0, 1000, True, False), "--ap": (F, 0, 400, False, False),
-        "--date": ("str", ["notadate", "2020-13-45", "", "yesterday", "12:00"]),
-        "--out": ("str", ["DIRPATH", "UNDERFILE"]),
-    },
-    "optimise": {
-        "--tail": (F, 0, 100, False, True), "--alpha-t": (F, 0, 1, False, False), "--g": (F, 0, 1, False, False),
-        "--wall-temperature": (F, 0, 1e4, True, False), "--n-sections": (INT, 4, 400, False, False),
-        "--volume": (F, 0, None, True, False), "--length": (F, 0, None, True, False),
-        "--max-radius": (F, 0, None, True, False), "--tail-angle": (F, 0, 45, True, True),
-        "--min-end-height": (F, 0, None, True, False), "--molar-mass": (F, 0, 1, True, False),
-        "--atmosphere": ("str", ["MISSING", "GARBAGE", "EMPTY"]),
-        "--shape": ("str", ["z", "", "ab"]), "--objective": ("str", ["fastest"]), "--gas-model": ("str", ["ideal"]),
-        "--out": ("str", ["x.txt", "DIRPATH", "UNDERFILE.csv"]),
-    },
-    "mesh": {
-        "--n-around": (INT, 16, 4096, False, False), "--n-along": (INT, 1, 64, False, False),
-        "--length-m": (F, 0, None, True, False), "--volume-m3": (F, 0, None, True, False),
-        "--tube-length-m": (F, 0, None, True, False), "--tube-crossings": (F, 0, 1000, True, False),
-        "--radius": ("str", ["abc", "-1", "nan", "0", "inf"]),
-        "--ring": ("str", ["4", "0", "x"]), "--shape": ("str", ["z"]), "--ring-objective": ("str", ["cheapest"]),
-        "--png": ("str", ["DIRPATH", "UNDERFILE"]), "--out": ("str", ["DIRPATH", "UNDERFILE"]),
-    },
-    "dsmc": {
-        "--alpha-t": (F, 0, 1, False, False), "--g": (F, 0, 1, False, False),
-        "--alpha-n": (F, 0, 1, False, False), "--sigma-t": (F, 0, 1, False, False),
-        "--wall-model": ("str", ["specular", "", "CLL", "maxwell,cll"]),
-        "--particles": (INT, 1, 1e12, False, False), "--seed": (INT, 0, 2**64 - 1, False, False),
-        "--aoa": (F, -180, 180, False, False), "--a-ref": (F, 0, None, True, False),
-        "--wall-temperature": (F, 0, 1e4, True, False), "--threads": (INT, 1, numba.config.NUMBA_NUM_THREADS, False, False),
-        "--batches": (INT, 2, 4096, False, False), "--max-reflections": (INT, 1, 1e9, False, False),
-        "--profile-bins": (INT, 1, 100000, False, False), "--field-margin": (F, 0, 100, False, False),
-        "--species": ("str", ["Xe", ",", "O,Q", " "]),
-        "--variance-reduction": ("str", ["fast", "wall,antithetic"]),
-        "--field-cells": ("str", ["abc", "0x5", "5", "1x1x1", "99999x10", "x"]),
-        "--atmosphere": ("str", ["MISSING", "GARBAGE", "EMPTY"]),
-        "--surface-out": ("str", ["DIRPATH", "UNDERFILE"]), "--profile-out": ("str", ["DIRPATH", "UNDERFILE"]),
-        "--field-out": ("str", ["FILEPATH", "UNDERFILE"]), "--out": ("str", ["DIRPATH", "UNDERFILE", "MESHPATH"]),
-    },
-    "bench": {
-        "--particles": (INT, 10000, 1e10, False, False), "--threads": (INT, 1, numba.config.NUMBA_NUM_THREADS, False, False),
-        "--sphere-subdivisions": (INT, 1, 7, False, False), "--repeats": (INT, 1, 100, False, False),
-        "--out": ("str", ["DIRPATH", "UNDERFILE"]),
-    },
+
+# --- CLI options, generated from the parsers ---------------------------------------------------------
+#
+# Every option of every sub-command carries a spec (vleo.preflight: action.vleo_spec); the bad values come
+# from the spec itself, so a new option is fuzzed as soon as it is declared. The commands' `run` functions
+# are replaced by a tripwire: each bad value must be refused by the checks that run before the command.
+
+@functools.cache
+def _subparsers() -> dict:
+    """{name: parser} of every sub-command (an alias such as `lifetime` shares its command's parser)."""
+    sp = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    unique = {}
+    for name, sub in sp.choices.items():
+        if all(sub is not other for other in unique.values()):
+            unique[name] = sub
+    return unique
+
+
+def _valued_actions(sub):
+    """The actions that take a value (not --help, not a store_true flag)."""
+    return [a for a in sub._actions if a.dest != "help" and a.nargs != 0]
+
+
+# a valid command line per sub-command: the fuzz changes one option of it
+BASE = {
+    "atmosphere": ["--msis", "--out", "OUT/a.json"],
+    "optimise": ["--shape", "a", "--alpha-t", ".95", "--g", ".95", "--out", "OUT/p.csv"],
+    "mesh": ["--ring", "2", "--out", "OUT/b.stl"],
+    "dsmc": ["MESH", "--alpha-t", ".95", "--g", ".95", "--particles", "20000", "--seed", "1", "--no-progress",
+             "--out", "OUT/r.json"],
+    "bench": ["--out", "OUT/b.json"],
+    "aero": ["MESH", "--alpha-t", ".95", "--g", ".95", "--out", "OUT/db.csv"],
+    "stability": ["MESH", "--alpha-t", ".95", "--g", ".95", "--out", "OUT/s.json"],
+    "decay": ["--mass", "5", "--body", "MESH", "--out", "OUT/l.csv"],
+    "freeform": ["--alpha-t", ".95", "--g", ".95", "--out", "OUT/f.json"],
 }
-
-
-CLL_OPTIONS = ("--alpha-n", "--sigma-t")
-
-
-def _out_of_range(rng, spec):
-    kind, lo, hi, lo_open, hi_open = spec
-    vals = list(NUMERIC_JUNK)
-    if kind == INT:
-        vals += ["1.5", "1e3", "nan"]
-        if lo is not None:
-            vals += [str(int(lo) - rng.randint(1, 10**6)), str(int(lo) - 1)] + ([str(int(lo))] if lo_open else [])
-        if hi is not None:
-            vals += [str(int(hi) + rng.randint(1, 10**6)), str(int(hi) + 1), str(10**rng.randint(25, 60))]
-    else:
-        if lo is not None:
-            vals += [f"{lo - 10 ** rng.uniform(-3, 300):.6g}"] + ([f"{lo:g}"] if lo_open else [])
-        if hi is not None:
-            vals += [f"{hi + 10 ** rng.uniform(-3, 300):.6g}"] + ([f"{hi:g}"] if hi_open else [])
-    return vals
 
 
 def _cases():
     rng = random.Random(SEED)
     cases = []
-    for cmd, opts in OPTIONS.items():
-        for opt, spec in opts.items():
-            pool = spec[1] if spec[0] == "str" else _out_of_range(rng, spec)
-            for v in rng.sample(pool, min(4, len(pool))):
-                cases.append((cmd, opt, v))
+    for cmd, sub in _subparsers().items():
+        for action in _valued_actions(sub):
+            spec = getattr(action, "vleo_spec", None)
+            if spec is None:
+                continue  # test_every_option_has_a_spec names it
+            for value in dict.fromkeys(spec.fuzz(rng)):  # each distinct bad value once
+                cases.append(pytest.param(cmd, preflight.option_name(action), value,
+                                          id=f"{cmd} {preflight.option_name(action)}={value!r}"))
     return cases
+
+
+CASES = _cases()
+
+
+def test_every_option_has_a_spec():
+    """A new option without a spec (vleo.preflight.add_number, add_checked, add_choice, add_input, add_output)
+    is neither checked up front nor fuzzed: this names it."""
+    missing = [f"vleo {cmd} {preflight.option_name(a)}" for cmd, sub in _subparsers().items()
+               for a in _valued_actions(sub) if getattr(a, "vleo_spec", None) is None]
+    assert not missing, missing
+
+
+def test_every_command_has_a_base_and_cases():
+    assert set(BASE) == set(_subparsers())
+    assert {c.values[0] for c in CASES} == set(BASE)
+    assert len(CASES) > 500  # the count is in the report: one test id per case
 
 
 @pytest.fixture(scope="module")
@@ -115,7 +106,118 @@ def inputs(tmp_path_factory):
     body.export(d / "ref.stl")
     (d / "garbage.json").write_text("not json at all {")
     (d / "empty.json").write_text("{}")
+    (d / "list.json").write_text("[1, 2]")
+    (d / "binary.json").write_bytes(bytes(range(256)) * 4)
+    (d / "badatm.json").write_text('{"temperature_K": 1000, "velocity_m_s": 7000, "number_density_m3": {"Xe": 1}}')
     return d
+
+
+@pytest.fixture
+def tripwire(monkeypatch):
+    """Every command's `run` replaced: reaching it means the bad value passed the up-front checks."""
+    calls = []
+
+    def reached(args):
+        calls.append(args)
+        return 0
+
+    for info in pkgutil.iter_modules(vleo.commands.__path__):
+        module = importlib.import_module(f"vleo.commands.{info.name}")
+        if hasattr(module, "run"):
+            monkeypatch.setattr(module, "run", reached)
+    return calls
+
+
+def _resolve(value, spec, inputs, out):
+    """A fuzz placeholder as a path (files in `inputs`; an output's suffix kept so the path check is reached)."""
+    suffix = spec.suffixes[0] if isinstance(spec, preflight.Output) and spec.suffixes else ".json"
+    if value == "DIRPATH":
+        d = inputs / f"adir{suffix}"
+        d.mkdir(exist_ok=True)
+        return str(d)
+    return {"MISSING": str(inputs / "missing.json"), "GARBAGE": str(inputs / "garbage.json"),
+            "EMPTY": str(inputs / "empty.json"), "LIST": str(inputs / "list.json"),
+            "BINARY": str(inputs / "binary.json"), "BADATM": str(inputs / "badatm.json"),
+            "FILEPATH": str(inputs / "empty.json"), "UNDERFILE": str(inputs / "empty.json" / f"x{suffix}"),
+            "PROC": f"/proc/vleo-fuzz{suffix}", "wrong.txt": str(out / "wrong.txt")}.get(value, value)
+
+
+def _argv(cmd, inputs, out):
+    return [cmd] + [str(inputs / "ref.stl") if t == "MESH" else t.replace("OUT", str(out)) for t in BASE[cmd]]
+
+
+def _without(argv, sub, action):
+    """argv less the base's value of `action` and of any option that excludes it (a mutually exclusive group)."""
+    drop = {action}
+    for group in sub._mutually_exclusive_groups:
+        if action in group._group_actions:
+            drop.update(group._group_actions)
+    out, i = [], 0
+    while i < len(argv):
+        a = next((x for x in drop if argv[i] in x.option_strings), None)
+        if a is None:
+            out.append(argv[i])
+            i += 1
+        else:
+            i += 1 + (a.nargs if isinstance(a.nargs, int) else 0 if a.nargs == 0 else 1)
+    return out
+
+
+def _run(argv, capsys):
+    try:
+        rc = main(argv)
+    except SystemExit as exc:  # argparse: an unknown choice, a missing value
+        rc = exc.code
+    return rc, capsys.readouterr().err
+
+
+@pytest.mark.parametrize("cmd, option, value", CASES)
+def test_cli_bad_value_exit_2_one_line(inputs, tmp_path, monkeypatch, capsys, tripwire, cmd, option, value):
+    out = tmp_path / "out"
+    out.mkdir()
+    monkeypatch.chdir(out)  # a relative path would land here
+    sub = _subparsers()[cmd]
+    action = next(a for a in _valued_actions(sub) if preflight.option_name(a) == option)
+    bad = _resolve(value, action.vleo_spec, inputs, out)
+    argv = _argv(cmd, inputs, out)
+    if action.option_strings:
+        argv = _without(argv, sub, action)
+        if isinstance(action.nargs, int) and action.nargs > 1:  # the bad value first, valid ones after it
+            argv += [option, bad] + ["0.1"] * (action.nargs - 1)
+        else:
+            argv += [f"{option}={bad}"]
+    else:  # the positional MESH
+        argv[argv.index(str(inputs / "ref.stl"))] = bad
+    before = sorted(p.name for p in inputs.iterdir())
+    rc, err = _run(argv, capsys)
+    assert not tripwire, f"the command ran with {option}={value!r}"
+    assert rc == 2, (argv, err)
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and option in lines[0], err
+    assert "Traceback" not in err and "np.float64" not in err
+    assert not any(out.iterdir())
+    assert sorted(p.name for p in inputs.iterdir()) == before
+
+
+@pytest.mark.parametrize("cmd", list(BASE))
+def test_cli_base_command_lines_pass_the_checks(inputs, tmp_path, capsys, tripwire, cmd):
+    """The fuzz's refusals come from its bad values: every base command line passes the same checks."""
+    out = tmp_path / "out"
+    out.mkdir()
+    rc, err = _run(_argv(cmd, inputs, out), capsys)
+    assert rc == 0 and len(tripwire) == 1, err
+
+
+def test_help_imports_no_numeric_stack():
+    """`vleo --help` and `vleo CMD --help` describe the limits without importing numba or matplotlib (the
+    thread limit is evaluated only when a value is checked)."""
+    code = ("import sys\nfrom vleo.cli import main\nfor argv in (['--help'], *[[c, '--help'] for c in sys.argv[1:]]):\n"
+            "    try:\n        main(argv)\n    except SystemExit as e:\n        assert e.code == 0\n"
+            "print(sorted(m for m in ('numba', 'matplotlib') if m in sys.modules))")
+    res = subprocess.run([sys.executable, "-c", code, *BASE], capture_output=True, text=True, cwd=ROOT,
+                         env={"PYTHONPATH": str(ROOT / "src"), "PATH": "/usr/bin:/bin"})
+    assert res.returncode == 0, res.stderr
+    assert res.stdout.strip().splitlines()[-1] == "[]"
 
 
 @pytest.fixture
@@ -134,58 +236,13 @@ def no_work(monkeypatch):
     monkeypatch.setattr(atm.Atmosphere, "from_msis", classmethod(boom))
 
 
-def _base(cmd, inputs, out):
-    return {
-        "atmosphere": ["atmosphere", "--msis", "--out", str(out / "a.json")],
-        "optimise": ["optimise", "--shape", "a", "--alpha-t", ".95", "--g", ".95", "--out", str(out / "p.csv")],
-        "mesh": ["mesh", "--ring", "2", "--out", str(out / "b.stl")],
-        "dsmc": ["dsmc", str(inputs / "ref.stl"), "--alpha-t", ".95", "--g", ".95", "--particles", "20000",
-                 "--seed", "1", "--no-progress", "--out", str(out / "r.json")],
-        "bench": ["bench", "--out", str(out / "b.json")],
-    }[cmd]
-
-
-def _run(argv, capsys):
-    try:
-        rc = main(argv)
-    except SystemExit as exc:  # argparse: bad type or choice
-        rc = exc.code
-    return rc, capsys.readouterr().err
-
-
-def _names(opt):
-    bare = opt.lstrip("-")
-    return (opt, bare, bare.replace("-", "_"))
-
-
-@pytest.mark.parametrize("cmd, opt, value", _cases())
-def test_cli_bad_value_exit_2_names_option(inputs, tmp_path, capsys, no_work, cmd, opt, value):
-    value = {"MISSING": str(tmp_path / "missing.json"), "GARBAGE": str(inputs / "garbage.json"),
-             "EMPTY": str(inputs / "empty.json"), "DIRPATH": str(inputs), "FILEPATH": str(inputs / "empty.json"),
-             "UNDERFILE": str(inputs / "empty.json" / "x.json"), "UNDERFILE.csv": str(inputs / "empty.json" / "x.csv"),
-             "MESHPATH": str(inputs / "ref.stl")}.get(value, value)
-    out = tmp_path / "out"
-    out.mkdir()
-    argv = _base(cmd, inputs, out)
-    if cmd == "dsmc" and opt == "--field-cells":
-        argv = argv + ["--field-out", str(out / "f")]
-    if cmd == "dsmc" and opt in CLL_OPTIONS:  # the CLL wall's own options: on a CLL base command
-        i = argv.index("--alpha-t")
-        argv = argv[:i] + ["--wall-model", "cll", "--alpha-n", ".9", "--sigma-t", ".9"] + argv[i + 4:]
-    rc, err = _run(argv + [f"{opt}={value}"], capsys)
-    assert rc == 2, (argv, opt, value, err)
-    assert any(n in err for n in _names(opt)), err
-    assert "Traceback" not in err and "np.float64" not in err
-    assert not any(out.iterdir())
-
-
-@pytest.mark.parametrize("cmd", list(OPTIONS))
+@pytest.mark.parametrize("cmd", ["atmosphere", "optimise", "mesh", "dsmc", "bench"])
 def test_cli_bad_output_path(inputs, tmp_path, capsys, no_work, cmd):
     out = tmp_path / "out"
     out.mkdir()
     (out / "afile").write_text("")
     for bad in (out, out / "afile" / "x.json"):
-        argv = _base(cmd, inputs, out)
+        argv = _argv(cmd, inputs, out)
         i = argv.index("--out")
         argv[i + 1] = str(bad) if bad == out or cmd not in ("optimise", "mesh") else str(bad.with_suffix(
             ".csv" if cmd == "optimise" else ".stl"))
@@ -203,7 +260,7 @@ def test_dsmc_wall_options_mixed(inputs, tmp_path, capsys, no_work, extra, named
     """maxwell options with cll, or cll options with maxwell: exit 2 naming an offending option."""
     out = tmp_path / "out"
     out.mkdir()
-    rc, err = _run(_base("dsmc", inputs, out) + extra, capsys)
+    rc, err = _run(_argv("dsmc", inputs, out) + extra, capsys)
     assert rc == 2 and "Traceback" not in err, err
     assert named in err or "--alpha-t" in err, err
     assert not any(out.iterdir())

@@ -149,7 +149,7 @@ def test_lifetime_record_is_standard_json(tmp_path):
     assert "NaN" not in text and json.loads(text)["dlifetime_pct"] is None
 
 
-@pytest.mark.parametrize("cmd", ["optimise", "dsmc", "mesh"])
+@pytest.mark.parametrize("cmd", ["optimise", "dsmc", "mesh", "aero", "decay"])
 def test_output_may_not_replace_an_input(stl, tmp_path, capsys, no_work, cmd):
     # defect 2
     atm = tmp_path / "a.json"
@@ -158,11 +158,17 @@ def test_output_may_not_replace_an_input(stl, tmp_path, capsys, no_work, cmd):
         argv = ["optimise", "--shape", "a", "--alpha-t", ".95", "--g", ".95", "--atmosphere", str(atm),
                 "--out", str(tmp_path / "a.csv")]
         needle = "--atmosphere"
-    elif cmd == "dsmc":
-        mesh = tmp_path / "x.stl"
-        mesh.write_bytes(stl.read_bytes())
-        argv = ["dsmc", str(mesh)] + DSMC + ["--out", str(mesh)]
-        needle = "MESH"
+    elif cmd == "dsmc":  # the result over the atmosphere it read
+        argv = ["dsmc", str(stl)] + DSMC + ["--atmosphere", str(atm), "--out", str(atm)]
+        needle = "--atmosphere"
+    elif cmd == "aero":  # the CSV's .json sidecar would be the atmosphere (issue 41)
+        argv = ["aero", str(stl), "--alpha-t", ".95", "--g", ".95", "--atmosphere", str(atm),
+                "--out", str(tmp_path / "a.csv")]
+        needle = "--atmosphere"
+    elif cmd == "decay":  # the curve's .json sidecar would be the DSMC result it read (issue 41)
+        write_json(tmp_path / "r.json", {"cd": 2.0})
+        argv = ["decay", "--mass", "5", "--body", str(tmp_path / "r.json"), "--out", str(tmp_path / "r.csv")]
+        needle = "--body"
     else:  # the STL's .json sidecar would be the profile's sidecar
         x, f = synthetic_profile("a")
         write_profile_csv(tmp_path / "p.csv", x, f)
@@ -211,7 +217,9 @@ def test_broken_sidecar_exits_2(tmp_path, capsys):
     (["--msis", "--f107", "1e6"], "--f107"),
     (["--msis", "--ap", "-1"], "--ap"),
     (["--msis", "--lat", "100"], "--lat"),
-    (["--altitude-km", "5000"], "--altitude-km needs --msis"),
+    (["--altitude-km", "400"], "--altitude-km needs --msis"),
+    (["--altitude-km", "5000"], "--altitude-km must be in (0, 1000] km"),
+    (["--msis", "--date", "99999-01-01"], "--date must lie in the years 1950-2100"),
     (["--msis", "--altitude-km", "5000"], "--altitude-km"),
 ])
 def test_atmosphere_rejects_impossible_values(tmp_path, capsys, args, needle):
@@ -396,3 +404,72 @@ def test_stale_lock_of_a_dead_owner_is_reclaimed(tmp_path, monkeypatch):
     (tmp_path / ".snakemake/locks/0.output.lock").write_text("x\n")
     assert locks.reclaim_stale_lock(root=tmp_path) is False
     assert locks.lock_files(tmp_path)
+
+
+# issue 41: each probe one line naming the option or file, exit 2, nothing written, no input changed
+PROBES = [
+    ("aero", ["--aoa", "720"], "--aoa must lie in [-180, 180] deg"),
+    ("aero", ["--sideslip", "720"], "--sideslip must lie in [-90, 90] deg"),
+    ("aero", ["--aoa=0:1e308:1e-300"], "--aoa must lie in"),
+    ("aero", ["--aoa=0:10:1e-300"], "more than 1000000 values"),
+    ("aero", ["--shading-samples", "1e6"], "--shading-samples must be in [1, 32]"),
+    ("aero", ["--shading-samples", "1e12"], "--shading-samples must be in [1, 32]"),
+    ("aero", ["--species="], "--species names no species"),
+    ("aero", ["--species", "O,O"], "--species names O more than once"),
+    ("aero", ["--wall-temperature", "1e308"], "--wall-temperature must be in (0, 10000] K"),
+    ("aero", ["--atmosphere", "MISSING"], "does not exist"),
+    ("aero", ["--atmosphere", "BINARY"], "is not valid JSON"),
+    ("aero", ["--out", "DIR"], "--out"),
+    ("aero", ["--out", "/proc/vleo-db.csv"], "under /proc"),
+    ("aero", ["--out", "l.txt"], "--out must name a .csv file"),
+    ("stability", ["--step", "1e308"], "--step must be in [0.01, 90) deg"),
+    ("stability", ["--cg-offset", "1e308"], "--cg-offset must be in [-100, 100] % of L"),
+    ("stability", ["--atmosphere", "MISSING"], "does not exist"),
+    ("stability", ["--atmosphere", "BINARY"], "is not valid JSON"),
+    ("stability", ["--out", "/proc/vleo-s.json"], "under /proc"),
+    ("stability", ["--out", "DIR"], "--out"),
+    ("decay", ["--mass", "1e308"], "--mass must be in (0, 1e+06] kg"),
+    ("decay", ["--max-years", "1e308"], "--max-years must be in (0, 100] years"),
+    ("decay", ["--start-date", "99999-01-01"], "--start-date must lie in the years 1950-2100"),
+    ("decay", ["--out", "l.txt"], "--out must name a .csv file"),
+    ("decay", ["--atmosphere", "BINARY"], "is not valid JSON"),
+    ("lifetime", ["--atmosphere", "MISSING"], "does not exist"),
+    ("atmosphere", ["--msis", "--date", "99999-01-01"], "--date must lie in the years 1950-2100"),
+    ("optimise", ["--length", "1e308"], "--length must be in (0, 1000] m"),
+    ("mesh", ["--volume-m3", "1e308"], "--volume-m3 must be in (0, 1e+06] m^3"),
+    ("mesh", ["--profile", "BINARY"], "is not a text file"),
+    ("freeform", ["--volume", "1e308"], "--volume must be in (0, 1e+06] m^3"),
+]
+PROBE_BASE = {
+    "aero": ["aero", "MESH", "--alpha-t", ".95", "--g", ".95", "--out", "OUT/db.csv"],
+    "stability": ["stability", "MESH", "--alpha-t", ".95", "--g", ".95", "--out", "OUT/s.json"],
+    "decay": ["decay", "--mass", "5", "--body", "MESH", "--out", "OUT/l.csv"],
+    "lifetime": ["lifetime", "--mass", "5", "--body", "MESH", "--out", "OUT/l.csv"],
+    "atmosphere": ["atmosphere", "--out", "OUT/a.json"],
+    "optimise": ["optimise", "--shape", "a", "--alpha-t", ".95", "--g", ".95", "--out", "OUT/p.csv"],
+    "mesh": ["mesh", "--out", "OUT/b.stl"],
+    "freeform": ["freeform", "--alpha-t", ".95", "--g", ".95", "--out", "OUT/f.json"],
+}
+
+
+@pytest.mark.parametrize("cmd, extra, needle", PROBES, ids=[f"{c} {' '.join(e)}" for c, e, _ in PROBES])
+def test_issue41_probe_refused_in_one_line(stl, tmp_path, monkeypatch, capsys, no_work, cmd, extra, needle):
+    ins, out = tmp_path / "in", tmp_path / "out"
+    ins.mkdir()
+    out.mkdir()
+    (ins / "binary.json").write_bytes(bytes(range(256)) * 8)
+    (ins / "d.csv").mkdir()
+    monkeypatch.chdir(out)
+    names = {"MISSING": str(ins / "missing.json"), "BINARY": str(ins / "binary.json"), "DIR": str(ins / "d.csv")}
+    argv = [str(stl) if t == "MESH" else t.replace("OUT", str(out)) for t in PROBE_BASE[cmd]]
+    if cmd == "mesh" and "--profile" not in extra:
+        argv += ["--reference"]
+    argv += [names.get(t, t) for t in extra]
+    snapshot = {p: p.read_bytes() for p in ins.iterdir() if p.is_file()}
+    mesh_bytes = stl.read_bytes()
+    assert main(argv) == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 1 and needle in lines[0], lines
+    assert "Traceback" not in lines[0]
+    assert not any(out.iterdir())
+    assert {p: p.read_bytes() for p in ins.iterdir() if p.is_file()} == snapshot and stl.read_bytes() == mesh_bytes

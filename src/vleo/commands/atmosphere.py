@@ -21,15 +21,18 @@ AP_LIMIT = 400.0  # the ap index is defined on 0..400
 def add_parser(sub):
     p = sub.add_parser("atmosphere", help="print the free stream and refill angles (paper table or MSIS)")
     p.add_argument("--msis", action="store_true", help="use NRLMSISE-00 (pymsis, version 0) instead of Table 3")
-    p.add_argument("--altitude-km", type=float, default=None, help="MSIS altitude in (0, 1000] km (default 350)")
-    p.add_argument("--date", default=None, help="MSIS date, ISO 8601 (default 2020-06-21T12:00)")
-    p.add_argument("--lat", type=float, default=None, help="MSIS latitude in [-90, 90] deg (default 0)")
-    p.add_argument("--lon", type=float, default=None, help="MSIS longitude in [-360, 360] deg (default 0)")
-    p.add_argument("--f107", type=float, default=None, help=f"MSIS daily F10.7, sfu (default {MSIS_DEFAULTS['f107']:g})")
-    p.add_argument("--f107a", type=float, default=None,
-                   help=f"MSIS 81-day mean F10.7, sfu (default {MSIS_DEFAULTS['f107a']:g})")
-    p.add_argument("--ap", type=float, default=None, help=f"MSIS ap index in [0, 400] (default {MSIS_DEFAULTS['ap']:g})")
-    p.add_argument("--out", help="write the atmosphere as JSON (usable as the config's atmosphere block)")
+    pf.add_number(p, "--altitude-km", lo=0.0, hi=1000.0, lo_open=True, unit="km", default=None,
+                  help="MSIS altitude (default 350)")
+    pf.add_checked(p, "--date", spec=pf.DATE, default=None, help="MSIS date, ISO 8601 (default 2020-06-21T12:00)")
+    pf.add_number(p, "--lat", lo=-90.0, hi=90.0, unit="deg", default=None, help="MSIS latitude (default 0)")
+    pf.add_number(p, "--lon", lo=-360.0, hi=360.0, unit="deg", default=None, help="MSIS longitude (default 0)")
+    pf.add_number(p, "--f107", lo=0.0, hi=F107_LIMIT, lo_open=True, unit="sfu", default=None,
+                  help=f"MSIS daily F10.7, sfu (default {MSIS_DEFAULTS['f107']:g})")
+    pf.add_number(p, "--f107a", lo=0.0, hi=F107_LIMIT, lo_open=True, unit="sfu", default=None,
+                  help=f"MSIS 81-day mean F10.7, sfu (default {MSIS_DEFAULTS['f107a']:g})")
+    pf.add_number(p, "--ap", lo=0.0, hi=AP_LIMIT, default=None, help=f"MSIS ap index (default {MSIS_DEFAULTS['ap']:g})")
+    pf.add_output(p, "--out", suffixes=(".json",), default=None,
+                  help="write the atmosphere as JSON (usable as the config's atmosphere block)")
     p.set_defaults(func=run)
 
 
@@ -53,13 +56,7 @@ def msis_inputs(args, warnings: list) -> dict:
     for k in ("f107", "f107a"):
         pf.number(_option(k), v[k], 0.0, F107_LIMIT, lo_open=True, unit="sfu")
     pf.number("--ap", v["ap"], 0.0, AP_LIMIT)
-    try:
-        import numpy as np
-
-        if np.isnat(np.datetime64(v["date"])):
-            raise ValueError("NaT")
-    except (ValueError, TypeError):
-        raise VleoInputError(f"--date must be an ISO 8601 date such as 2020-06-21T12:00, got {v['date']!r}") from None
+    pf.date("--date", v["date"])
     pf.check_plausible(warnings, "--altitude-km", v["altitude_km"], 100.0, 1000.0, "km",
                        "below 100 km the flow is not free molecular")
     for k in ("f107", "f107a"):

@@ -9,14 +9,16 @@ from vleo.io import write_json
 
 def add_parser(sub):
     p = sub.add_parser("bench", help="benchmark the DSMC engine against Embree ray casting")
-    p.add_argument("--particles", type=int, default=1_000_000)
-    p.add_argument("--threads", type=int, default=2)
-    p.add_argument("--sphere-subdivisions", type=int, default=6, help="icosphere level (6: 81920 triangles)")
+    pf.add_number(p, "--particles", lo=10_000, hi=1e10, integer=True, default=1_000_000,
+                  help="particles per DSMC run (at least 10000 for a meaningful benchmark)")
+    pf.add_number(p, "--threads", lo=1, hi=pf.max_threads, integer=True, default=2, help="numba threads")
+    pf.add_number(p, "--sphere-subdivisions", lo=1, hi=7, integer=True, default=6,
+                  help="icosphere level (6: 81920 triangles)")
     p.add_argument("--no-convex-shortcut", action="store_true",
                    help="cast the exit ray after a reflection even on convex bodies (every ray the physics needs)")
-    p.add_argument("--repeats", type=int, default=5,
-                   help="timed runs per mesh, each a DSMC run followed by Embree casting the same rays")
-    p.add_argument("--out", default=None, help="write the figures as JSON")
+    pf.add_number(p, "--repeats", lo=1, hi=100, integer=True, default=5,
+                  help="timed runs per mesh, each a DSMC run followed by Embree casting the same rays")
+    pf.add_output(p, "--out", suffixes=(".json",), default=None, help="write the figures as JSON")
     p.set_defaults(func=run)
 
 

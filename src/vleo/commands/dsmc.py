@@ -20,11 +20,11 @@ def add_wall_options(p) -> None:
     stability`."""
     laws = "; ".join(f"{law.name} ({law.doc}: {', '.join(q.option for q in law.parameters)})"
                      for law in WALL_LAWS.values())
-    p.add_argument("--wall-model", default=DEFAULT_WALL, choices=list(WALL_LAWS), help=f"wall law: {laws}")
+    pf.add_choice(p, "--wall-model", default=DEFAULT_WALL, choices=list(WALL_LAWS), help=f"wall law: {laws}")
     for law in WALL_LAWS.values():
         for q in law.parameters:
-            p.add_argument(q.option, dest=q.name, type=float, default=None,
-                           help=f"{law.name}: {q.help} (required with {law.name})")
+            pf.add_number(p, q.option, dest=q.name, lo=0.0, hi=1.0, default=None,
+                          help=f"{law.name}: {q.help} (required with {law.name})")
 
 
 def wall_surface(args, wall_temperature_K):
@@ -42,44 +42,72 @@ def wall_label(surface) -> str:
 
 def add_parser(sub):
     p = sub.add_parser("dsmc", help="free-molecular DSMC of a closed triangle mesh (drag, lift, Cd, fields)")
-    p.add_argument("mesh", help="closed triangle mesh in metres (STL, OBJ, PLY), flow along +x")
+    pf.add_input(p, "mesh", help="closed triangle mesh in metres (STL, OBJ, PLY), flow along +x")
     add_wall_options(p)
-    p.add_argument("--particles", type=int, required=True, help="test particles in total")
-    p.add_argument("--seed", type=int, required=True)
-    p.add_argument("--aoa", type=float, default=0.0, help="angle of attack, degrees (flow turned in x-y)")
-    p.add_argument("--sideslip", type=float, default=0.0,
-                   help="sideslip, degrees (flow then lifted out of x-y towards +z; vleo.physics.frames)")
-    p.add_argument("--a-ref", type=float, default=None, help="reference area, m^2 (default: frontal area)")
-    p.add_argument("--wall-temperature", type=float, default=300.0, help="wall temperature, K")
-    p.add_argument("--species", default=None, help="comma-separated subset of the paper's species, e.g. O,N2")
-    p.add_argument("--atmosphere", default=None, help="atmosphere JSON (as written by `vleo atmosphere --out`)")
-    p.add_argument("--threads", type=int, default=None)
-    p.add_argument("--batches", type=int, default=32, help="independent batches for the error bars")
-    p.add_argument("--max-reflections", type=int, default=100_000, help="cap on wall hits per particle")
-    p.add_argument("--surface-out", default=None, help="per-triangle pressure, shear, heat flux (.npz or .csv)")
-    p.add_argument("--profile-out", default=None, help="drag force per area along the body (.csv)")
-    p.add_argument("--profile-bins", type=int, default=50)
-    p.add_argument("--field-out", default=None, help="directory for number density / velocity PNG maps + VTK")
-    p.add_argument("--field-cells", default="200x80", help="field grid NXxNY (default 200x80)")
-    p.add_argument("--field-margin", type=float, default=0.1, help="free space around the body in the field, m")
+    pf.add_number(p, "--particles", lo=1, hi=1e12, integer=True, required=True, help="test particles in total")
+    pf.add_number(p, "--seed", lo=0, hi=2**64 - 1, integer=True, required=True, help="random seed")
+    pf.add_number(p, "--aoa", lo=-pf.AOA_LIMIT_DEG, hi=pf.AOA_LIMIT_DEG, unit="deg", default=0.0,
+                  help="angle of attack, degrees (flow turned in x-y)")
+    pf.add_number(p, "--sideslip", lo=-pf.SIDESLIP_LIMIT_DEG, hi=pf.SIDESLIP_LIMIT_DEG, unit="deg", default=0.0,
+                  help="sideslip, degrees (flow then lifted out of x-y towards +z; vleo.physics.frames)")
+    pf.add_number(p, "--a-ref", lo=0.0, hi=pf.AREA_LIMIT_M2, lo_open=True, unit="m^2", default=None,
+                  help="reference area, m^2 (default: frontal area)")
+    pf.add_number(p, "--wall-temperature", lo=0.0, hi=pf.WALL_TEMPERATURE_LIMIT_K, lo_open=True, unit="K",
+                  default=300.0, help="wall temperature, K")
+    pf.add_checked(p, "--species", spec=pf.SPECIES, default=None,
+                   help="comma-separated subset of the paper's species, e.g. O,N2")
+    pf.add_input(p, "--atmosphere", kind="atmosphere", default=None,
+                 help="atmosphere JSON (as written by `vleo atmosphere --out`)")
+    pf.add_number(p, "--threads", lo=1, hi=pf.max_threads, integer=True, default=None, help="numba threads")
+    pf.add_number(p, "--batches", lo=2, hi=4096, integer=True, default=32,
+                  help="independent batches for the error bars")
+    pf.add_number(p, "--max-reflections", lo=1, hi=1e9, integer=True, default=100_000,
+                  help="cap on wall hits per particle")
+    pf.add_output(p, "--surface-out", suffixes=(".npz", ".csv"), default=None,
+                  help="per-triangle pressure, shear, heat flux (.npz or .csv)")
+    pf.add_output(p, "--profile-out", suffixes=(".csv",), default=None, help="drag force per area along the body")
+    pf.add_number(p, "--profile-bins", lo=1, hi=100_000, integer=True, default=50, help="slices of --profile-out")
+    pf.add_output(p, "--field-out", directory=True, default=None,
+                  help="directory for number density / velocity PNG maps + VTK")
+    pf.add_checked(p, "--field-cells", spec=pf.Check(field_cells, bad=["abc", "0x5", "5", "1x1x1", "99999x10", "x"],
+                                                     about="NXxNY, each 4..2048"),
+                   default="200x80", help="field grid NXxNY (default 200x80)")
+    pf.add_number(p, "--field-margin", lo=0.0, hi=100.0, unit="m", default=0.1,
+                  help="free space around the body in the field, m")
     p.add_argument("--no-progress", action="store_true", help="no progress bar even on a terminal")
-    p.add_argument("--variance-reduction", default="none",
+    pf.add_checked(p, "--variance-reduction", spec=pf.Check(_techniques, bad=["fast", "wall,antithetic"]),
+                   default="none",
                    help="comma-separated unbiased techniques: wall (Rao-Blackwellised wall tally, Maxwell wall), "
                         "strata (pilot + Neyman allocation over species x face cells x speed bands), or none "
                         "(default; docs/dsmc.md, Variance reduction)")
-    p.add_argument("--out", required=True, help="RESULT.json")
+    pf.add_output(p, "--out", suffixes=(".json",), required=True, help="RESULT.json")
     p.set_defaults(func=run)
+
+
+def field_cells(option, text):
+    """NX, NY of the field grid from 'NXxNY', each in [4, 2048]."""
+    try:
+        nx, ny = (int(v) for v in str(text).lower().split("x"))
+    except ValueError:
+        raise VleoInputError(f"{option} must look like 200x80, got {text!r}") from None
+    for v in (nx, ny):
+        pf.number(option, v, 4, 2048)
+    return nx, ny
+
+
+def _techniques(option, text):
+    from vleo.dsmc.variance import parse_techniques
+
+    try:
+        parse_techniques(text)
+    except VleoInputError as exc:
+        raise VleoInputError(f"{option}: {exc}") from None
 
 
 def _field_spec(args):
     from vleo.dsmc import FieldSpec
 
-    try:
-        nx, ny = (int(v) for v in args.field_cells.lower().split("x"))
-    except ValueError:
-        raise VleoInputError(f"--field-cells must look like 200x80, got {args.field_cells!r}") from None
-    for v in (nx, ny):
-        pf.number("--field-cells", v, 4, 2048)
+    nx, ny = field_cells("--field-cells", args.field_cells)
     return FieldSpec(nx=nx, ny=ny, margin_m=args.field_margin)
 
 
@@ -128,9 +156,7 @@ def run(args) -> int:
     with outputs:
         atm = pf.atmosphere_input("--atmosphere", args.atmosphere) if args.atmosphere else Atmosphere.paper_350km()
         if args.species is not None:
-            species = [s.strip() for s in args.species.split(",") if s.strip()]
-            if not species:
-                raise VleoInputError(f"--species names no species, got {args.species!r}")
+            species = pf.species_list("--species", args.species)
             try:
                 atm = atm.subset(species)
             except VleoInputError as exc:

@@ -18,33 +18,46 @@ def add_parser(sub):
                        description="Convex polytope with fixed normals and free support values, optimised for "
                                    "the exact panel-model drag of the DSMC's wall at fixed volume and length. "
                                    "Writes the design JSON (spec, normals, h, metrics) and optionally its mesh.")
-    p.add_argument("--alpha-t", type=float, required=True, help="energy accommodation alpha_T in [0, 1]")
-    p.add_argument("--g", type=float, required=True, help="diffuse fraction g in [0, 1]")
-    p.add_argument("--wall-temperature", type=float, default=paper.WALL_TEMPERATURE_K, help="K (default 300)")
-    p.add_argument("--atmosphere", default=None, help="JSON atmosphere (as written by `vleo atmosphere --out`)")
-    p.add_argument("--length", type=float, default=paper.LENGTH_M, help="body length limit, m (default 0.5)")
-    p.add_argument("--volume", type=float, default=paper.VOLUME_M3, help="body volume, m^3 (default 4e-3)")
-    p.add_argument("--symmetry", default="mirror", help="axisymmetric, quad, mirror (default) or none")
-    p.add_argument("--n-polar", type=int, default=6, help="polar intervals per hemisphere (default 6: 15 deg)")
-    p.add_argument("--n-azimuth", type=int, default=16, help="normals per ring (default 16)")
-    p.add_argument("--max-radius", type=float, default=None,
-                   help="lateral envelope: every side plane within this distance of the axis, m (default none)")
-    p.add_argument("--tail", type=float, default=0.0, help="tail share of the length in %% (default 0: free rear)")
-    p.add_argument("--tail-angle", type=float, default=paper.TAIL_ANGLE_DEG, help="deg (default 8)")
+    pf.add_number(p, "--alpha-t", lo=0.0, hi=1.0, required=True, help="energy accommodation alpha_T")
+    pf.add_number(p, "--g", lo=0.0, hi=1.0, required=True, help="diffuse fraction g")
+    pf.add_number(p, "--wall-temperature", lo=0.0, hi=pf.WALL_TEMPERATURE_LIMIT_K, lo_open=True, unit="K",
+                  default=paper.WALL_TEMPERATURE_K, help="K (default 300)")
+    pf.add_input(p, "--atmosphere", kind="atmosphere", default=None,
+                 help="JSON atmosphere (as written by `vleo atmosphere --out`)")
+    pf.add_number(p, "--length", lo=0.0, hi=pf.LENGTH_LIMIT_M, lo_open=True, unit="m", default=paper.LENGTH_M,
+                  help="body length limit, m (default 0.5)")
+    pf.add_number(p, "--volume", lo=0.0, hi=pf.VOLUME_LIMIT_M3, lo_open=True, unit="m^3", default=paper.VOLUME_M3,
+                  help="body volume, m^3 (default 4e-3)")
+    pf.add_checked(p, "--symmetry", spec=pf.Choice(("axisymmetric", "quad", "mirror", "none")), default="mirror",
+                   help="axisymmetric, quad, mirror (default) or none")
+    pf.add_number(p, "--n-polar", lo=2, hi=64, integer=True, default=6,
+                  help="polar intervals per hemisphere (default 6: 15 deg)")
+    pf.add_number(p, "--n-azimuth", lo=4, hi=256, integer=True, default=16, help="normals per ring (default 16)")
+    pf.add_number(p, "--max-radius", lo=0.0, hi=pf.LENGTH_LIMIT_M, lo_open=True, unit="m", default=None,
+                  help="lateral envelope: every side plane within this distance of the axis, m (default none)")
+    pf.add_number(p, "--tail", lo=0.0, hi=100.0, hi_open=True, unit="%", default=0.0,
+                  help="tail share of the length in %% (default 0: free rear)")
+    pf.add_number(p, "--tail-angle", lo=0.0, hi=90.0, lo_open=True, hi_open=True, unit="deg",
+                  default=paper.TAIL_ANGLE_DEG, help="deg (default 8)")
     g = p.add_mutually_exclusive_group()
-    g.add_argument("--payload-box", type=float, nargs=3, metavar=("LX", "LY", "LZ"), default=None,
-                   help="a centred box payload that must fit inside, m")
-    g.add_argument("--payload-cylinder", type=float, nargs=2, metavar=("LENGTH", "RADIUS"), default=None,
-                   help="a centred cylinder payload (axis x) that must fit inside, m")
-    p.add_argument("--chi-max", type=float, default=0.0, help="average the drag over chi in [0, CHI_MAX] deg")
-    p.add_argument("--sideslip-max", type=float, default=0.0, help="... and sideslip in [0, SIDESLIP_MAX] deg")
-    p.add_argument("--n-attitudes", type=int, default=5, help="samples per averaged angle (default 5)")
-    p.add_argument("--starts", type=int, default=3, help="multi-start count (default 3)")
-    p.add_argument("--seed", type=int, default=0, help="seed of the random starts")
+    pf.add_number(g, "--payload-box", lo=0.0, hi=pf.LENGTH_LIMIT_M, lo_open=True, unit="m", nargs=3,
+                  metavar=("LX", "LY", "LZ"), default=None, help="a centred box payload that must fit inside, m")
+    pf.add_number(g, "--payload-cylinder", lo=0.0, hi=pf.LENGTH_LIMIT_M, lo_open=True, unit="m", nargs=2,
+                  metavar=("LENGTH", "RADIUS"), default=None,
+                  help="a centred cylinder payload (axis x) that must fit inside, m")
+    pf.add_number(p, "--chi-max", lo=0.0, hi=90.0, hi_open=True, unit="deg", default=0.0,
+                  help="average the drag over chi in [0, CHI_MAX] deg")
+    pf.add_number(p, "--sideslip-max", lo=0.0, hi=90.0, hi_open=True, unit="deg", default=0.0,
+                  help="... and sideslip in [0, SIDESLIP_MAX] deg")
+    pf.add_number(p, "--n-attitudes", lo=1, hi=100, integer=True, default=5,
+                  help="samples per averaged angle (default 5)")
+    pf.add_number(p, "--starts", lo=1, hi=100, integer=True, default=3, help="multi-start count (default 3)")
+    pf.add_number(p, "--seed", lo=0, hi=2**32 - 1, integer=True, default=0, help="seed of the random starts")
     p.add_argument("--no-revolved-start", action="store_true",
                    help="skip the start from the best revolved design (vleo optimise --objective piclas)")
-    p.add_argument("-o", "--out", required=True, help="design JSON")
-    p.add_argument("--mesh", default=None, help="also write the closed triangle mesh (.stl, .obj or .ply)")
+    pf.add_output(p, "-o", "--out", suffixes=(".json",), required=True, help="design JSON")
+    pf.add_output(p, "--mesh", suffixes=MESH_SUFFIXES, default=None,
+                  help="also write the closed triangle mesh (.stl, .obj or .ply)")
     p.set_defaults(func=run)
 
 
@@ -72,7 +85,9 @@ def run(args) -> int:
         raise VleoInputError(f"--mesh must name a {', '.join(MESH_SUFFIXES)} file, got {args.mesh!r}")
     pf.number("--alpha-t", args.alpha_t, 0.0, 1.0)
     pf.number("--g", args.g, 0.0, 1.0)
-    pf.number("--wall-temperature", args.wall_temperature, 0.0, 1e4, lo_open=True, unit="K")
+    pf.number("--wall-temperature", args.wall_temperature, 0.0, pf.WALL_TEMPERATURE_LIMIT_K, lo_open=True, unit="K")
+    pf.number("--length", args.length, 0.0, pf.LENGTH_LIMIT_M, lo_open=True, unit="m")
+    pf.number("--volume", args.volume, 0.0, pf.VOLUME_LIMIT_M3, lo_open=True, unit="m^3")
     spec = spec_from_args(args)  # every value checked (exit 2 naming it) before any work
     outputs = pf.OutputSet("freeform", {"--atmosphere": args.atmosphere}, {"--out": out, "--mesh": args.mesh})
     with outputs:

@@ -17,26 +17,33 @@ from vleo.geometry.mesh_checks import check_size
 def add_parser(sub):
     p = sub.add_parser("mesh", help="build one 3D body (profile shape a/b/c, reference cylinder or ring)")
     src = p.add_mutually_exclusive_group(required=True)
-    src.add_argument("--profile", help="profile CSV (x_m,f_m) from `vleo optimise`; its JSON sidecar gives the shape")
+    pf.add_input(src, "--profile", kind="text", help="profile CSV (x_m,f_m) from `vleo optimise`; its JSON sidecar gives the shape")
     src.add_argument("--reference", action="store_true", help="the reference cylinder")
-    src.add_argument("--ring", type=int, choices=(1, 2, 3), help="ring design (1), (2) or (3)")
-    src.add_argument("--combined", nargs=3, metavar=("A_CSV", "B_CSV", "C_CSV"),
+    pf.add_choice(src, "--ring", type=int, choices=(1, 2, 3), help="ring design (1), (2) or (3)")
+    pf.add_input(src, "--combined", kind="text", nargs=3, metavar=("A_CSV", "B_CSV", "C_CSV"),
                      help="render the three shapes (a), (b), (c) from their profiles into one PNG (--out)")
-    p.add_argument("--shape", choices=("a", "b", "c"), help="3D shape for --profile (default: from the sidecar)")
-    p.add_argument("--radius", default="constraint",
+    pf.add_choice(p, "--shape", choices=("a", "b", "c"), help="3D shape for --profile (default: from the sidecar)")
+    pf.add_checked(p, "--radius", spec=pf.Check(check_radius, bad=["abc", "-1", "nan", "0", "inf", "1e308"]),
+                   default="constraint",
                    help="reference radius: 'constraint' (sqrt(V/(pi L)), default), 'paper' (0.05 m) or metres")
-    p.add_argument("--length-m", type=float, default=paper.LENGTH_M, help="body length for --reference/--ring")
-    p.add_argument("--volume-m3", type=float, default=paper.VOLUME_M3, help="body volume for --reference/--ring")
-    p.add_argument("--tube-length-m", type=float, help="ring 2: fix the tube length instead of optimising it")
-    p.add_argument("--tube-crossings", type=float, default=3.0, help="ring 3: ray crossings of the tube")
-    p.add_argument("--ring-objective", default="specular_drag",
+    pf.add_number(p, "--length-m", lo=0.0, hi=pf.LENGTH_LIMIT_M, lo_open=True, unit="m", default=paper.LENGTH_M,
+                  help="body length for --reference/--ring")
+    pf.add_number(p, "--volume-m3", lo=0.0, hi=pf.VOLUME_LIMIT_M3, lo_open=True, unit="m^3", default=paper.VOLUME_M3,
+                  help="body volume for --reference/--ring")
+    pf.add_number(p, "--tube-length-m", lo=0.0, hi=pf.LENGTH_LIMIT_M, lo_open=True, unit="m", default=None,
+                  help="ring 2: fix the tube length instead of optimising it")
+    pf.add_number(p, "--tube-crossings", lo=0.0, hi=1000.0, lo_open=True, default=3.0,
+                  help="ring 3: ray crossings of the tube")
+    pf.add_choice(p, "--ring-objective", default="specular_drag",
                    choices=("specular_drag", "mirror_momentum", "frontal_area"),
                    help="ring 2 design rule for the free tube length (default: least fully specular drag)")
-    p.add_argument("--n-around", type=int, default=MeshResolution.n_around, help="facets around round sections")
-    p.add_argument("--n-along", type=int, default=MeshResolution.n_along, help="subdivisions per profile section")
-    p.add_argument("--out", required=True,
-                   help="output STL (binary, metres; the JSON goes beside it), or the PNG for --combined")
-    p.add_argument("--png", nargs="?", const=True, default=None,
+    pf.add_number(p, "--n-around", lo=16, hi=4096, integer=True, default=MeshResolution.n_around,
+                  help="facets around round sections")
+    pf.add_number(p, "--n-along", lo=1, hi=64, integer=True, default=MeshResolution.n_along,
+                  help="subdivisions per profile section")
+    pf.add_output(p, "--out", suffixes=(".stl", ".png"), required=True,
+                  help="output STL (binary, metres; the JSON goes beside it), or the PNG for --combined")
+    pf.add_output(p, "--png", suffixes=(".png",), nargs="?", const=True, default=None,
                    help="also render a PNG (beside the STL, or at the given path)")
     p.set_defaults(func=run)
 
@@ -45,16 +52,25 @@ def check_options(args) -> None:
     """Every option value, before any work (ranges as in the config schema)."""
     pf.number("--n-around", args.n_around, 16, 4096)
     pf.number("--n-along", args.n_along, 1, 64)
-    pf.number("--length-m", args.length_m, 0.0, None, lo_open=True, unit="m")
-    pf.number("--volume-m3", args.volume_m3, 0.0, None, lo_open=True, unit="m^3")
-    pf.number("--tube-length-m", args.tube_length_m, 0.0, None, lo_open=True, unit="m")
+    pf.number("--length-m", args.length_m, 0.0, pf.LENGTH_LIMIT_M, lo_open=True, unit="m")
+    pf.number("--volume-m3", args.volume_m3, 0.0, pf.VOLUME_LIMIT_M3, lo_open=True, unit="m^3")
+    pf.number("--tube-length-m", args.tube_length_m, 0.0, pf.LENGTH_LIMIT_M, lo_open=True, unit="m")
     pf.number("--tube-crossings", args.tube_crossings, 0.0, 1000.0, lo_open=True)
-    if args.radius not in ("constraint", "paper"):
+    check_radius("--radius", args.radius)
+    want = ".png" if args.combined else ".stl"
+    if Path(args.out).suffix.lower() != want:
+        raise VleoInputError(f"--out must name a {want} file {'for --combined' if args.combined else '(the STL)'}, "
+                             f"got {args.out!r}")
+
+
+def check_radius(option, value) -> None:
+    """'constraint', 'paper' or a radius in metres, (0, LENGTH_LIMIT_M]."""
+    if value not in ("constraint", "paper"):
         try:
-            r = float(args.radius)
+            r = float(value)
         except ValueError:
-            raise VleoInputError(f"--radius must be 'constraint', 'paper' or metres, got {args.radius!r}") from None
-        pf.number("--radius", r, 0.0, None, lo_open=True, unit="m")
+            raise VleoInputError(f"{option} must be 'constraint', 'paper' or metres, got {value!r}") from None
+        pf.number(option, r, 0.0, pf.LENGTH_LIMIT_M, lo_open=True, unit="m")
 
 
 def _profile_inputs(paths) -> dict:

@@ -18,29 +18,40 @@ def add_parser(sub):
     p = sub.add_parser("optimise", help="optimise a 2D profile at constant volume (Sentman, SLSQP)",
                        description="Minimum-drag profile of fixed length and 3D-shape volume. Writes OUT (CSV "
                                    "x_m,f_m), OUT with .json (metadata) and, unless --no-plot, .png.")
-    p.add_argument("--shape", required=True, choices=["a", "b", "c"],
+    pf.add_choice(p, "--shape", required=True, choices=["a", "b", "c"],
                    help="a: revolved, b: square extrusion, c: extrusion cut by the cylinder r = f_max")
-    p.add_argument("--tail", type=float, default=0.0, help="tail share of the length in %% (0, 25, 50, 75)")
-    p.add_argument("--alpha-t", type=float, required=True, help="energy accommodation alpha_T in [0, 1]")
-    p.add_argument("--g", type=float, required=True, help="diffuse fraction g in [0, 1]")
-    p.add_argument("--wall-temperature", type=float, default=paper.WALL_TEMPERATURE_K, help="K (default 300)")
-    p.add_argument("--n-sections", type=int, default=40, help="linear sections of the front, 4..400 (default 40)")
-    p.add_argument("--volume", type=float, default=paper.VOLUME_M3, help="m^3 (default 4e-3, paper Table 2)")
-    p.add_argument("--length", type=float, default=paper.LENGTH_M, help="m (default 0.5, paper Table 2)")
-    p.add_argument("--max-radius", type=float, default=None, help="optional cap on f_max, m")
-    p.add_argument("--tail-angle", type=float, default=paper.TAIL_ANGLE_DEG, help="deg (default 8, the paper's refill angle)")
-    p.add_argument("--min-end-height", type=float, default=1e-3, help="smallest tail end half-height, m")
-    p.add_argument("--objective", choices=OBJECTIVES, default="paper",
+    pf.add_number(p, "--tail", lo=0.0, hi=100.0, hi_open=True, unit="%", default=0.0,
+                  help="tail share of the length in %% (0, 25, 50, 75)")
+    pf.add_number(p, "--alpha-t", lo=0.0, hi=1.0, required=True, help="energy accommodation alpha_T")
+    pf.add_number(p, "--g", lo=0.0, hi=1.0, required=True, help="diffuse fraction g")
+    pf.add_number(p, "--wall-temperature", lo=0.0, hi=pf.WALL_TEMPERATURE_LIMIT_K, lo_open=True, unit="K",
+                  default=paper.WALL_TEMPERATURE_K, help="K (default 300)")
+    pf.add_number(p, "--n-sections", lo=4, hi=400, integer=True, default=40,
+                  help="linear sections of the front (default 40)")
+    pf.add_number(p, "--volume", lo=0.0, hi=pf.VOLUME_LIMIT_M3, lo_open=True, unit="m^3", default=paper.VOLUME_M3,
+                  help="m^3 (default 4e-3, paper Table 2)")
+    pf.add_number(p, "--length", lo=0.0, hi=pf.LENGTH_LIMIT_M, lo_open=True, unit="m", default=paper.LENGTH_M,
+                  help="m (default 0.5, paper Table 2)")
+    pf.add_number(p, "--max-radius", lo=0.0, hi=pf.LENGTH_LIMIT_M, lo_open=True, unit="m", default=None,
+                  help="optional cap on f_max, m")
+    pf.add_number(p, "--tail-angle", lo=0.0, hi=45.0, lo_open=True, hi_open=True, unit="deg",
+                  default=paper.TAIL_ANGLE_DEG, help="deg (default 8, the paper's refill angle)")
+    pf.add_number(p, "--min-end-height", lo=0.0, hi=pf.LENGTH_LIMIT_M, lo_open=True, unit="m", default=1e-3,
+                  help="smallest tail end half-height, m")
+    pf.add_choice(p, "--objective", choices=OBJECTIVES, default="paper",
                    help="paper: the 2D drag function D (default); body: Sentman drag of the 3D body; "
                         "piclas: drag of the 3D body under the DSMC's exact wall kernel (vleo aero)")
-    p.add_argument("--gas-model", choices=GAS_MODELS, default="mixture",
+    pf.add_choice(p, "--gas-model", choices=GAS_MODELS, default="mixture",
                    help="mixture: B summed over species (default); single: one gas of --molar-mass")
-    p.add_argument("--molar-mass", type=float, default=paper.MOLAR_MASS_KG_MOL, help="kg/mol for --gas-model single")
-    p.add_argument("--atmosphere", default=None, help="JSON atmosphere (as written by `vleo atmosphere --out`)")
+    pf.add_number(p, "--molar-mass", lo=0.0, hi=1.0, lo_open=True, unit="kg/mol", default=paper.MOLAR_MASS_KG_MOL,
+                  help="kg/mol for --gas-model single")
+    pf.add_input(p, "--atmosphere", kind="atmosphere", default=None,
+                 help="JSON atmosphere (as written by `vleo atmosphere --out`)")
     p.add_argument("--no-plot", action="store_true", help="skip the PNG")
     p.add_argument("--allow-unconverged", action="store_true",
                    help="write the result even if SLSQP did not report success (constraints still checked)")
-    p.add_argument("--out", required=True, help="profile CSV path; .json and .png use the same stem")
+    pf.add_output(p, "--out", suffixes=(".csv",), required=True,
+                  help="profile CSV path; .json and .png use the same stem")
     p.set_defaults(func=run)
 
 
@@ -51,11 +62,11 @@ def check_options(args) -> None:
     pf.number("--g", args.g, 0.0, 1.0)
     pf.number("--wall-temperature", args.wall_temperature, 0.0, 1e4, lo_open=True, unit="K")
     pf.number("--n-sections", args.n_sections, 4, 400)
-    pf.number("--volume", args.volume, 0.0, None, lo_open=True, unit="m^3")
-    pf.number("--length", args.length, 0.0, None, lo_open=True, unit="m")
-    pf.number("--max-radius", args.max_radius, 0.0, None, lo_open=True, unit="m")
+    pf.number("--volume", args.volume, 0.0, pf.VOLUME_LIMIT_M3, lo_open=True, unit="m^3")
+    pf.number("--length", args.length, 0.0, pf.LENGTH_LIMIT_M, lo_open=True, unit="m")
+    pf.number("--max-radius", args.max_radius, 0.0, pf.LENGTH_LIMIT_M, lo_open=True, unit="m")
     pf.number("--tail-angle", args.tail_angle, 0.0, 45.0, lo_open=True, hi_open=True, unit="deg")
-    pf.number("--min-end-height", args.min_end_height, 0.0, None, lo_open=True, unit="m")
+    pf.number("--min-end-height", args.min_end_height, 0.0, pf.LENGTH_LIMIT_M, lo_open=True, unit="m")
     pf.number("--molar-mass", args.molar_mass, 0.0, 1.0, lo_open=True, unit="kg/mol")
 
 

@@ -59,12 +59,17 @@ def read_profile_csv(path) -> tuple[np.ndarray, np.ndarray, dict]:
     path = Path(path)
     if not path.is_file():
         raise VleoInputError(f"profile file not found: {path}")
-    header = path.read_text().splitlines()[0].strip().replace(" ", "") if path.stat().st_size else ""
+    try:
+        text = path.read_text()
+    except UnicodeDecodeError:
+        raise VleoInputError(f"profile {path} is not a text CSV (binary content); write it with `vleo optimise`") \
+            from None
+    header = text.splitlines()[0].strip().replace(" ", "") if text.strip() else ""
     if header != "x_m,f_m":
         raise VleoInputError(f"profile {path} must have the header 'x_m,f_m', got {header!r}")
     try:
         data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
-    except ValueError as exc:
+    except (ValueError, UnicodeDecodeError) as exc:
         raise VleoInputError(f"profile {path} is not a numeric 2-column CSV: {exc}") from None
     if data.shape[1] != 2:
         raise VleoInputError(f"profile {path} must have 2 columns, got {data.shape[1]}")
