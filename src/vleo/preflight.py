@@ -212,6 +212,8 @@ class Output(Spec):
         if str(value).strip() == "":
             raise VleoInputError(f"{option} must name a {'directory' if self.directory else 'file'}, got ''")
         p = Path(os.fspath(value))
+        if not self.directory and p.is_dir():  # said first: the suffix is then beside the point
+            raise VleoInputError(f"{option} {str(p)!r} is a directory; give a file name")
         if self.suffixes and not self.directory and p.suffix.lower() not in self.suffixes:
             raise VleoInputError(f"{option} must name a {' or '.join(self.suffixes)} file (that is what it "
                                  f"writes), got {str(value)!r}")
