@@ -1,5 +1,6 @@
 """A truncated intermediate (a DSMC result, a mesh) in a finished study: the next run names it, deletes it and
 fails; the run after that rebuilds it, and every table equals the clean run's (vleo.runtime.intermediates)."""
+import json
 import subprocess
 
 import pandas as pd
@@ -17,17 +18,32 @@ def test_truncated_dsmc_result_and_mesh_are_named_deleted_and_rebuilt(test_study
         data = p.read_bytes()
         p.write_bytes(data[: len(data) // 2])  # a copy cut short, a disk that filled mid-write elsewhere
     cmd = SNAKEMAKE + ["-j2", "--configfile", "config/test.yaml"]
-    first = subprocess.run(cmd, cwd=work, capture_output=True, text=True, timeout=1500)
-    out = first.stdout + first.stderr
-    assert first.returncode != 0, out[-3000:]
-    for p in (dsmc, mesh):
-        rel = str(p.relative_to(work))
-        assert f"input {rel!r}" in out and "deleted it: run snakemake again" in out, (rel, out[-3000:])
-        assert not p.exists()
-    second = subprocess.run(cmd, cwd=work, capture_output=True, text=True, timeout=1500)
-    assert second.returncode == 0, (second.stdout + second.stderr)[-3000:]
-    for p in (dsmc, mesh):
-        assert p.read_bytes() == (test_study / p.relative_to(work)).read_bytes(), p
+    # Which damaged file a run reads first depends on the job order: a run stops at the first one it finds (it
+    # names it and deletes it), so each run names at least one, and at most three runs (two damaged files, then a
+    # clean one) rebuild everything.
+    named, runs = set(), []
+    for _ in range(3):
+        run = subprocess.run(cmd, cwd=work, capture_output=True, text=True, timeout=1500)
+        out = run.stdout + run.stderr
+        runs.append(run.returncode)
+        if run.returncode == 0:
+            break
+        found = {p for p in (dsmc, mesh) if f"input {str(p.relative_to(work))!r}" in out}
+        assert found and "deleted it: run snakemake again" in out, out[-3000:]
+        assert not any(p.exists() for p in found - named), out[-3000:]  # deleted, so that the next run rebuilds it
+        named |= found
+    assert runs[-1] == 0 and len(runs) >= 2, runs
+    assert named == {dsmc, mesh}, named
+    assert mesh.read_bytes() == (test_study / mesh.relative_to(work)).read_bytes()
+    timings = {"wall_s", "trace_s", "pilot_s", "pilot_wall_s"}  # the run's own clock: what a rebuilt result may change
+
+    def drop_timings(d):
+        return {k: drop_timings(v) if isinstance(v, dict) else v for k, v in d.items() if k not in timings}
+
+    def result(path):
+        return drop_timings(json.loads(path.read_text()))
+
+    assert result(dsmc) == result(test_study / dsmc.relative_to(work))
     clean, rebuilt = _tables(test_study / "results"), _tables(work / "results")
     assert clean.keys() == rebuilt.keys()
     for name in clean:
