@@ -271,10 +271,10 @@ def test_cli_writes_design_and_mesh(tmp_path):
 
 @pytest.mark.parametrize("args, match", [
     (["--symmetry", "spiral"], "spiral"),
-    (["--payload-box", "0.1", "0", "0.1"], "> 0"),
+    (["--payload-box", "0.1", "0", "0.1"], "--payload-box must be in (0, "),
     (["--payload-box", "0.7", "0.05", "0.05"], "0.7"),
     (["--tail", "-5"], "--tail"),
-    (["--n-polar", "1"], "n_polar"),
+    (["--n-polar", "1"], "--n-polar must be in [2, "),
 ])
 def test_cli_bad_input_exit_2_no_output(tmp_path, capsys, args, match):
     from vleo.cli import main
