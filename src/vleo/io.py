@@ -5,11 +5,10 @@ from __future__ import annotations
 import json
 import math
 import os
+import sys
 import tempfile
 from contextlib import contextmanager
 from pathlib import Path
-
-import numpy as np
 
 
 @contextmanager
@@ -35,10 +34,17 @@ def current_umask() -> int:
     return mask
 
 
+def _numpy():
+    """numpy if it is loaded: a value can only be a numpy object then (so `vleo --help` and the commands'
+    option checks, which write no arrays, do not load it)."""
+    return sys.modules.get("numpy")
+
+
 def _default(o):
-    if isinstance(o, np.generic):
+    np = _numpy()
+    if np is not None and isinstance(o, np.generic):
         return o.item()
-    if isinstance(o, np.ndarray):
+    if np is not None and isinstance(o, np.ndarray):
         return o.tolist()
     if isinstance(o, Path):
         return str(o)
@@ -52,9 +58,10 @@ def json_safe(o):
         return {str(k) if not isinstance(k, str) else k: json_safe(v) for k, v in o.items()}
     if isinstance(o, (list, tuple)):
         return [json_safe(v) for v in o]
-    if isinstance(o, np.ndarray):
+    np = _numpy()
+    if np is not None and isinstance(o, np.ndarray):
         return json_safe(o.tolist())
-    if isinstance(o, np.generic):
+    if np is not None and isinstance(o, np.generic):
         o = o.item()
     if isinstance(o, float) and not math.isfinite(o):
         return None

@@ -208,16 +208,60 @@ def test_cli_base_command_lines_pass_the_checks(inputs, tmp_path, capsys, tripwi
     assert rc == 0 and len(tripwire) == 1, err
 
 
-def test_help_imports_no_numeric_stack():
-    """`vleo --help` and `vleo CMD --help` describe the limits without importing numba or matplotlib (the
-    thread limit is evaluated only when a value is checked)."""
-    code = ("import sys\nfrom vleo.cli import main\nfor argv in (['--help'], *[[c, '--help'] for c in sys.argv[1:]]):\n"
-            "    try:\n        main(argv)\n    except SystemExit as e:\n        assert e.code == 0\n"
-            "print(sorted(m for m in ('numba', 'matplotlib') if m in sys.modules))")
-    res = subprocess.run([sys.executable, "-c", code, *BASE], capture_output=True, text=True, cwd=ROOT,
+HEAVY = ("numpy", "numba", "scipy", "pandas", "matplotlib", "trimesh")
+# every argv is run by main() in ONE process, and the heavy modules are looked for in sys.modules at its end
+_IMPORTS_AT_EXIT = """import json, sys
+from vleo.cli import main
+codes = []
+for argv in json.loads(sys.argv[1]):
+    try:
+        codes.append(main(argv))
+    except SystemExit as e:
+        codes.append(e.code)
+print(json.dumps([codes, sorted(m for m in json.loads(sys.argv[2]) if m in sys.modules)]))
+"""
+
+
+def _imports_at_exit(argvs, tmp_path) -> tuple[list, list]:
+    import json
+
+    res = subprocess.run([sys.executable, "-c", _IMPORTS_AT_EXIT, json.dumps(argvs), json.dumps(HEAVY)],
+                         capture_output=True, text=True, cwd=tmp_path,
                          env={"PYTHONPATH": str(ROOT / "src"), "PATH": "/usr/bin:/bin"})
     assert res.returncode == 0, res.stderr
-    assert res.stdout.strip().splitlines()[-1] == "[]"
+    return tuple(json.loads(res.stdout.strip().splitlines()[-1]))
+
+
+def test_help_imports_no_numeric_stack(tmp_path):
+    """`vleo --help` and every `vleo CMD --help` build the parser (every option's limits included) without
+    importing numpy, numba, scipy, pandas, matplotlib or trimesh: each command imports those in its run."""
+    commands = sorted(_subparsers())
+    assert {"dsmc", "aero", "mesh", "optimise", "compile"} <= set(commands)
+    codes, heavy = _imports_at_exit([["--help"]] + [[c, "--help"] for c in commands], tmp_path)
+    assert codes == [0] * (len(commands) + 1)
+    assert heavy == []
+
+
+def test_argument_errors_import_no_numeric_stack(tmp_path):
+    """A bad command line (argparse's own errors and the options' declared limits) is refused, exit 2, before
+    any heavy import."""
+    mesh = tmp_path / "body.stl"
+    mesh.write_text("solid x\nendsolid x\n")  # never read: the option errors come first
+    out = str(tmp_path / "r.json")
+    argvs = [["dsmc", str(mesh), "--seed", "1", "--out", out],  # --particles missing
+             ["dsmc", str(mesh), "--particles", "0", "--seed", "1", "--out", out],
+             ["dsmc", str(mesh), "--particles", "10", "--seed", "-1", "--out", out],
+             ["dsmc", str(mesh), "--particles", "10", "--seed", "1", "--alpha-t", "2", "--g", "1", "--out", out],
+             ["dsmc", str(tmp_path / "missing.stl"), "--particles", "10", "--seed", "1", "--out", out],
+             ["aero", str(mesh), "--alpha-t", "1", "--g", "-1", "--out", str(tmp_path / "db.csv")],
+             ["optimise", "--shape", "z", "--alpha-t", "1", "--g", "1", "--out", str(tmp_path / "p.csv")],
+             ["mesh", "--reference", "--n-around", "3", "--out", str(tmp_path / "b.stl")],
+             ["atmosphere", "--f107", "-1"],
+             ["compile", "--bogus"]]
+    codes, heavy = _imports_at_exit(argvs, tmp_path)
+    assert codes == [2] * len(argvs)
+    assert heavy == []
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["body.stl"]
 
 
 @pytest.fixture
@@ -225,14 +269,14 @@ def no_work(monkeypatch):
     def boom(*a, **k):
         raise AssertionError("work started: the bad value was not rejected up front")
     monkeypatch.setattr(vleo.dsmc, "run_dsmc", boom)
-    import vleo.commands.mesh as mesh_cmd
-    import vleo.commands.optimise as opt
+    import vleo.design.optimise as opt
     import vleo.dsmc.bench as bench
+    import vleo.geometry.build as build
     import vleo.physics.atmosphere as atm
     monkeypatch.setattr(opt, "optimise_profile", boom)
     monkeypatch.setattr(bench, "run_benchmark", boom)
-    monkeypatch.setattr(mesh_cmd, "reference_body", boom)
-    monkeypatch.setattr(mesh_cmd, "ring_body", boom)
+    monkeypatch.setattr(build, "reference_body", boom)  # the commands import their work functions when they run
+    monkeypatch.setattr(build, "ring_body", boom)
     monkeypatch.setattr(atm.Atmosphere, "from_msis", classmethod(boom))
 
 

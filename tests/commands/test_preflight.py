@@ -40,7 +40,7 @@ def no_work(monkeypatch):
     def boom(*a, **k):
         raise AssertionError("work started before the outputs were checked")
     monkeypatch.setattr(vleo.dsmc, "run_dsmc", boom)
-    import vleo.commands.optimise as opt
+    import vleo.design.optimise as opt  # `vleo optimise` imports it when it runs
     monkeypatch.setattr(opt, "optimise_profile", boom)
     import vleo.physics.atmosphere as atm
     monkeypatch.setattr(atm.Atmosphere, "from_msis", classmethod(boom))

@@ -6,11 +6,13 @@ import re
 import sys
 import time
 from pathlib import Path
-
-import numpy as np
+from typing import TYPE_CHECKING
 
 from vleo import preflight as pf
 from vleo.errors import VleoInputError
+
+if TYPE_CHECKING:
+    import numpy as np
 
 MAX_ATTITUDES = pf.MAX_ATTITUDES
 MAX_SHADING_SAMPLES = 32  # per panel edge: 32^2 = 1024 sample points per panel
@@ -101,6 +103,8 @@ def _check_model(option, value):
 
 
 def run(args) -> int:
+    import numpy as np
+
     from vleo import __version__
     from vleo.io import write_json
 
@@ -159,6 +163,10 @@ def run(args) -> int:
         warnings = size_warnings + warnings  # the size warning is printed already
 
         # --- compute, then write (staged; the CSV, its JSON and PNG land together)
+        if args.model == "maxwell":  # the exact Maxwell wall's panel model is compiled (numba); the others are numpy
+            from vleo.first_run import AERO_ENTRY_POINTS, notice_if_cold
+
+            notice_if_cold("aero", "the panel model's kernels", AERO_ENTRY_POINTS)
         table = shared_wall_table(atm, surface) if args.model == "maxwell" else None  # once per surface
         df = database(am, atm, surface, aoa, beta, args.model, cg, args.a_ref, args.l_ref, args.shading,
                       args.shading_samples, table)

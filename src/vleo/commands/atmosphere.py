@@ -7,8 +7,7 @@ import math
 from vleo import preflight as pf
 from vleo.errors import VleoInputError
 from vleo.io import write_json
-from vleo.physics.atmosphere import MODERATE_ACTIVITY, Atmosphere
-from vleo.study.tables import atmosphere_table, refill_table, to_markdown
+from vleo.physics.constants import MODERATE_ACTIVITY
 
 MSIS_DEFAULTS = {"altitude_km": 350.0, "date": "2020-06-21T12:00", "lat": 0.0, "lon": 0.0,
                  "f107": MODERATE_ACTIVITY["f107"], "f107a": MODERATE_ACTIVITY["f107a"], "ap": MODERATE_ACTIVITY["ap"]}
@@ -66,6 +65,9 @@ def msis_inputs(args, warnings: list) -> dict:
 
 
 def run(args) -> int:
+    from vleo.physics.atmosphere import Atmosphere
+    from vleo.study.tables import atmosphere_table, refill_table, to_markdown  # pandas: only in a run
+
     warnings: list[str] = []
     v = msis_inputs(args, warnings)
     outputs = pf.OutputSet("atmosphere", {}, {"--out": args.out})

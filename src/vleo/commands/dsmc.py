@@ -8,7 +8,6 @@ from pathlib import Path
 from vleo import preflight as pf
 from vleo.errors import VleoInputError
 from vleo.io import write_json
-from vleo.physics.atmosphere import Atmosphere
 from vleo.walls import DEFAULT_WALL, WALL_LAWS, law_of, make_surface, parameter_names
 
 WALL_OPTION_NAMES = {"wall_model": "--wall-model"} | {p.name: p.option for law in WALL_LAWS.values()
@@ -141,9 +140,10 @@ def check_options(args) -> None:
 def run(args) -> int:
     from vleo.dsmc import run_dsmc
     from vleo.dsmc.memory import check_memory
+    from vleo.first_run import DSMC_ENTRY_POINTS, notice_if_cold
     from vleo.geometry.mesh_checks import check_size
-    from vleo.geometry.mesh_io import load_mesh
-    from vleo.plots.field import write_field_outputs
+    from vleo.geometry.mesh_io import read_dsmc_mesh
+    from vleo.physics.atmosphere import Atmosphere
 
     check_options(args)
     warnings: list[str] = []
@@ -162,10 +162,11 @@ def run(args) -> int:
             except VleoInputError as exc:
                 raise VleoInputError(f"--species: {exc}") from None
         field = _field_spec(args) if args.field_out else None
-        mesh = load_mesh(args.mesh)
+        mesh = read_dsmc_mesh(args.mesh)  # a binary STL without trimesh (the same arrays as trimesh's reader)
         check_size(mesh, f"mesh {args.mesh!r}", warnings)
         check_memory(len(mesh.faces), f"mesh {args.mesh!r}")
         progress = sys.stderr.isatty() and not args.no_progress
+        notice_if_cold("dsmc", "the DSMC kernels", DSMC_ENTRY_POINTS)
         res = run_dsmc(mesh, atm, surface, args.particles, seed=args.seed, aoa_deg=args.aoa,
                        sideslip_deg=args.sideslip, a_ref_m2=args.a_ref,
                        threads=args.threads, batches=args.batches, field=field, progress=progress,
@@ -180,6 +181,8 @@ def run(args) -> int:
             res.profile.write(outputs.path("--profile-out"))
             out["profile_out"] = args.profile_out
         if field is not None:
+            from vleo.plots.field import write_field_outputs  # matplotlib: only for --field-out
+
             paths = write_field_outputs(res.field, outputs.path("--field-out"), mesh,
                                         f"{Path(args.mesh).stem}: {wall_label(surface)}")
             out["field_out"] = [str(Path(args.field_out) / p.name) for p in paths]

@@ -9,9 +9,7 @@ from pathlib import Path
 from vleo import paper
 from vleo import preflight as pf
 from vleo.errors import VleoInputError
-from vleo.geometry.bodies import MeshResolution
-from vleo.geometry.build import profile_file_body, reference_body, ring_body
-from vleo.geometry.mesh_checks import check_size
+from vleo.geometry.resolution import MeshResolution
 
 
 def add_parser(sub):
@@ -82,6 +80,9 @@ def _profile_inputs(paths) -> dict:
 
 
 def run(args) -> int:
+    from vleo.geometry.build import profile_file_body, reference_body, ring_body  # trimesh: only in a run
+    from vleo.geometry.mesh_checks import check_size
+
     check_options(args)
     res = MeshResolution(args.n_around, args.n_along)
     design = None

@@ -7,10 +7,8 @@ from pathlib import Path
 
 from vleo import paper
 from vleo import preflight as pf
-from vleo.design.optimise import OBJECTIVES, optimise_profile
-from vleo.design.profile_drag import GAS_MODELS
+from vleo.design.choices import GAS_MODELS, OBJECTIVES
 from vleo.errors import VleoInputError
-from vleo.physics.atmosphere import Atmosphere
 from vleo.walls import Surface
 
 
@@ -83,6 +81,9 @@ def run(args) -> int:
 
 
 def _run(args, outputs) -> int:
+    from vleo.design.optimise import optimise_profile  # scipy: only in a run
+    from vleo.physics.atmosphere import Atmosphere
+
     warnings: list[str] = []
     pf.check_plausible(warnings, "--length", args.length, 0.01, 50.0, "m", "a satellite body, in metres")
     pf.check_plausible(warnings, "--volume", args.volume, 1e-6, 1e3, "m^3", "a satellite body, in cubic metres")

@@ -70,6 +70,9 @@ def run(args) -> int:
                            sidecars={"--out": [csv]})
     with outputs:
         atm = free_stream(args)
+        from vleo.first_run import AERO_ENTRY_POINTS, notice_if_cold
+
+        notice_if_cold("stability", "the panel model's kernels", AERO_ENTRY_POINTS)  # the Maxwell wall's
         from vleo.aero import AeroMesh
         from vleo.aero.stability import resolve_cg, stability
         from vleo.geometry.mesh_checks import check_size

@@ -20,8 +20,9 @@ import numpy as np
 from scipy.optimize import brentq, minimize
 
 from vleo import paper
+from vleo.design.choices import GAS_MODELS, OBJECTIVES
 from vleo.design.layout import ProfileLayout, characteristic_points
-from vleo.design.profile_drag import GAS_MODELS, DragModel, GasFlow
+from vleo.design.profile_drag import DragModel, GasFlow
 from vleo.design.profile_io import write_profile_csv
 from vleo.design.volume import SHAPES, projected_area, volume_cut, volume_revolved, volume_square
 from vleo.errors import VleoInputError
@@ -29,9 +30,6 @@ from vleo.io import atomic_path, write_json
 from vleo.physics.atmosphere import Atmosphere
 from vleo.walls import Surface
 
-OBJECTIVES = ("paper", "body", "piclas")
-# paper: the 2D drag function D (Sentman + Appendix B); body: the Sentman drag of the 3D body; piclas: the
-# drag of the same 3D body under the DSMC's exact wall kernel (vleo.aero, section model "piclas")
 VOLUME_RTOL = 1e-6                 # acceptance: volume equality, relative
 CONSTRAINT_ATOL = 1e-9             # acceptance: convexity / non-shading, absolute on f differences
 OBJECTIVE_SCALE = 1.0

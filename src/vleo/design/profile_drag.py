@@ -17,6 +17,7 @@ import numpy as np
 from scipy.special import erf
 
 from vleo import paper
+from vleo.design.choices import GAS_MODELS
 from vleo.design.layout import ProfileLayout
 from vleo.errors import VleoInputError
 from vleo.physics.atmosphere import Atmosphere
@@ -25,7 +26,6 @@ from vleo.physics.sentman import sentman_coefficient_vector
 from vleo.physics.surface import incident_momenta, momentum_accommodation
 from vleo.walls import Surface
 
-GAS_MODELS = ("mixture", "single")
 SECTION_MODELS = ("appendix_b", "piclas")  # B(gamma) from Sentman + Appendix B, or the DSMC's exact wall kernel
 SQRT_PI = np.sqrt(np.pi)
 

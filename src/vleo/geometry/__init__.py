@@ -10,7 +10,8 @@ from __future__ import annotations
 import importlib
 
 _WHERE = {
-    "vleo.geometry.bodies": ("MeshResolution", "body_from_profile", "equal_area_scale", "extrude_cylinder",
+    "vleo.geometry.resolution": ("MeshResolution",),
+    "vleo.geometry.bodies": ("body_from_profile", "equal_area_scale", "extrude_cylinder",
                              "extrude_square", "reference_cylinder", "revolve_profile"),
     "vleo.geometry.meshinfo": ("mesh_info", "projected_area", "write_body"),
     "vleo.design.profile_io": ("SHAPES", "profile_a_ref", "profile_volume", "read_profile_csv",

@@ -10,8 +10,6 @@ revolved bodies are then exact at any N instead of converging as 1/N^2.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import manifold3d as m3d
 import numpy as np
 import trimesh
@@ -19,27 +17,10 @@ import trimesh
 from vleo import paper
 from vleo.design.profile_io import SHAPES, validate_profile
 from vleo.errors import VleoInputError
+from vleo.geometry.resolution import MeshResolution
 
 SLIVER_TOLERANCE_M = 1e-8
-
-
-@dataclass(frozen=True)
-class MeshResolution:
-    """Mesh resolution (config `mesh:` block): `n_around` facets around every round section, each profile
-    segment split into `n_along` pieces along x (the facets are planar, so this is geometry-neutral and
-    only shrinks panels)."""
-
-    n_around: int = 192
-    n_along: int = 2
-
-    def __post_init__(self):
-        if int(self.n_around) != self.n_around or self.n_around < 8:
-            raise VleoInputError(f"n_around must be an integer >= 8, got {self.n_around!r}")
-        if int(self.n_along) != self.n_along or self.n_along < 1:
-            raise VleoInputError(f"n_along must be an integer >= 1, got {self.n_along!r}")
-
-    def doubled(self) -> MeshResolution:
-        return MeshResolution(2 * self.n_around, 2 * self.n_along)
+DEFAULT_RESOLUTION = MeshResolution()  # frozen: one shared default
 
 
 def equal_area_scale(sections: int) -> float:
@@ -92,7 +73,7 @@ def _revolve(radius, axial, sections: int) -> trimesh.Trimesh:
 
 
 def reference_cylinder(length_m: float = paper.LENGTH_M, volume_m3: float = paper.VOLUME_M3, radius_m: float | None = None,
-                       resolution: MeshResolution = MeshResolution()) -> trimesh.Trimesh:
+                       resolution: MeshResolution = DEFAULT_RESOLUTION) -> trimesh.Trimesh:
     """The paper's reference body: a flat-ended cylinder, r = sqrt(V / (pi L)) unless `radius_m` is given
     (the paper's r = 0.05 m variant: paper.REFERENCE_RADIUS_M)."""
     if not (np.isfinite(length_m) and length_m > 0):
@@ -106,7 +87,7 @@ def reference_cylinder(length_m: float = paper.LENGTH_M, volume_m3: float = pape
     return revolve_profile([0.0, length_m], [radius_m, radius_m], resolution)
 
 
-def revolve_profile(x, f, resolution: MeshResolution = MeshResolution()) -> trimesh.Trimesh:
+def revolve_profile(x, f, resolution: MeshResolution = DEFAULT_RESOLUTION) -> trimesh.Trimesh:
     """Shape (a): the profile revolved about the x axis (f is the radius); flat nose and back discs."""
     x, f = validate_profile(x, f)
     x, f = _refine(x, f, resolution.n_along)
@@ -135,13 +116,13 @@ def _extrusion(x, f, resolution: MeshResolution) -> m3d.Manifold:
     return m3d.Manifold.extrude(cs, 2.0 * depth).translate((0.0, 0.0, -depth))
 
 
-def extrude_square(x, f, resolution: MeshResolution = MeshResolution()) -> trimesh.Trimesh:
+def extrude_square(x, f, resolution: MeshResolution = DEFAULT_RESOLUTION) -> trimesh.Trimesh:
     """Shape (b): the outline |y| <= f(x) extruded over |z| <= f_max (square frontal section 2f_max x 2f_max,
     so V = 4 f_max int f dx as in the paper's V_b)."""
     return _to_trimesh(_extrusion(x, f, resolution), axis_from_z=False)
 
 
-def extrude_cylinder(x, f, resolution: MeshResolution = MeshResolution()) -> trimesh.Trimesh:
+def extrude_cylinder(x, f, resolution: MeshResolution = DEFAULT_RESOLUTION) -> trimesh.Trimesh:
     """Shape (c): the extrusion of (b) intersected with the cylinder y^2 + z^2 <= f_max^2 about x."""
     x, f = validate_profile(x, f)
     slab = _extrusion(x, f, resolution)
@@ -157,7 +138,7 @@ def extrude_cylinder(x, f, resolution: MeshResolution = MeshResolution()) -> tri
     return _to_trimesh((slab ^ cyl).simplify(SLIVER_TOLERANCE_M), axis_from_z=False)
 
 
-def body_from_profile(x, f, shape: str, resolution: MeshResolution = MeshResolution()) -> trimesh.Trimesh:
+def body_from_profile(x, f, shape: str, resolution: MeshResolution = DEFAULT_RESOLUTION) -> trimesh.Trimesh:
     """Dispatch on the paper's 3D shape: 'a' revolve, 'b' square extrusion, 'c' extrusion cut by a cylinder."""
     builders = {"a": revolve_profile, "b": extrude_square, "c": extrude_cylinder}
     if shape not in SHAPES:

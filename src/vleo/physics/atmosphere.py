@@ -8,7 +8,7 @@ import numpy as np
 
 from vleo import paper
 from vleo.errors import VleoInputError
-from vleo.physics.constants import AMU, K_B, MU_EARTH, N_A, R_EARTH, R_GAS
+from vleo.physics.constants import AMU, K_B, MODERATE_ACTIVITY, MU_EARTH, N_A, R_EARTH, R_GAS  # noqa: F401 - re-exported
 
 # Atomic masses in u (IUPAC standard atomic weights); keys are the species names used throughout.
 SPECIES_MASS_U = {
@@ -22,8 +22,6 @@ SPECIES_MASS_U = {
 }
 SPECIES_MASS_KG = {k: v * AMU for k, v in SPECIES_MASS_U.items()}
 
-# Moderate solar activity preset (ISO 14222): F10.7 = F10.7a = 140 sfu, Ap = 15.
-MODERATE_ACTIVITY = {"f107": 140.0, "f107a": 140.0, "ap": 15.0}
 
 
 def circular_velocity(altitude_m: float) -> float:

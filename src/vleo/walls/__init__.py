@@ -3,7 +3,7 @@
 A law is one `vleo.walls.law.WallLaw`: its name, its parameter record (a frozen dataclass), its panel stress entry
 (the panel model, vleo.aero) and its njit re-emission (the DSMC, through `vleo.walls.kernel.reemit`). The command
 line, the DSMC and the panel model take the list of laws from `WALL_LAWS`; docs/contributing.md, "Adding a wall
-law", shows how one is added. This module and the laws' parameter modules import numpy only: a law's numba kernel
+law", shows how one is added. This module and the laws' parameter modules import no numpy (the CLI's parser reads them): a law's numba kernel
 (`*_kernel.py`) and its panel quadrature are imported where they run."""
 
 from __future__ import annotations

@@ -1,14 +1,13 @@
 """What a wall law hands to the rest of vleo (`WallLaw`), and the range checks its parameters share.
 
-numpy only: the registry (`vleo.walls`) is imported by the command line and by the light workflow adapters, so a
-law's numba kernels and its panel quadrature are imported where they are used, not here."""
+No numpy, numba or scipy at import: the registry (`vleo.walls`) is imported by the command line's parser and by the
+light workflow adapters, so a law's numba kernels and its panel quadrature are imported where they are used."""
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
-
-import numpy as np
 
 from vleo.errors import VleoInputError
 
@@ -56,7 +55,7 @@ class WallLaw:
 def check_unit_interval(name: str, value) -> None:
     """VleoInputError unless value is a finite number in [0, 1]."""
     try:
-        ok = bool(np.isfinite(float(value)) and 0.0 <= float(value) <= 1.0)
+        ok = bool(math.isfinite(float(value)) and 0.0 <= float(value) <= 1.0)
     except (TypeError, ValueError):
         ok = False
     if not ok:
@@ -65,7 +64,7 @@ def check_unit_interval(name: str, value) -> None:
 
 def check_wall_temperature(value) -> None:
     """VleoInputError unless the wall temperature is finite and > 0 K."""
-    if not np.isfinite(value) or value <= 0:
+    if not math.isfinite(value) or value <= 0:
         raise VleoInputError(f"wall temperature must be > 0 K, got {value!r}")
 
 

@@ -1,0 +1,79 @@
+"""The compiled kernels' first run: is numba's disk cache cold for a command's kernels (then the command says,
+in one line, that it compiles them now), and `vleo compile`, which compiles them all ahead.
+
+Coldness is read from numba's own cache index, without compiling or loading anything: each cached kernel
+(`@njit(cache=True)`) has an index file `<module>.<function>-<line>.pyXY.nbi` in its cache directory (the
+module's `__pycache__`, or under NUMBA_CACHE_DIR when that is set); the index holds the source stamp it was
+written for and one entry per compiled signature and machine. A kernel is cold when its index is missing,
+stale (another source stamp, another numba) or holds no entry for this machine's code generator, or when the
+kernel does not use the disk cache at all (vleo.dsmc._cache turns it off for a process when the cache is
+stale and in use by others: that process compiles in memory). Reading an index costs well under a
+millisecond; a kernel that is loaded from a warm cache costs about 0.05-0.3 s, one that is compiled 1-60 s.
+
+The entry points named below are the kernels that Python calls in every run of the command (the kernels
+they call are compiled into them); a cold one means the run compiles. A code path that only some runs take
+(the field maps, first flights in entry order on large meshes) compiles when first taken; `vleo compile`
+takes those paths too."""
+
+from __future__ import annotations
+
+import importlib
+import sys
+
+# module -> the cached kernels it defines that Python calls in every run (vleo.dsmc.api, vleo.dsmc.bvh)
+DSMC_ENTRY_POINTS = {
+    "vleo.dsmc.bvh": ("_build", "_collapse"),
+    "vleo.dsmc.trace": ("trace_chunk",),
+    "vleo.physics.erf": ("_erf_array",),
+}
+# the panel model's kernels (vleo.aero: the exact Maxwell wall's assembly and erf of arrays)
+AERO_ENTRY_POINTS = {
+    "vleo.walls.maxwell_assemble": ("assemble_tabulated",),
+    "vleo.physics.erf": ("_erf_array",),
+}
+
+
+def entry_points(spec: dict) -> list:
+    """The dispatchers named in `spec` (module -> function names), their modules imported (nothing compiles)."""
+    out = []
+    for module_name, names in spec.items():
+        module = importlib.import_module(module_name)
+        out.extend(getattr(module, name) for name in names)
+    return out
+
+
+def is_cold(dispatcher) -> bool:
+    """True when the next call of `dispatcher` compiles: its disk cache holds no machine code for this
+    machine and these sources (or it has no disk cache)."""
+    cache_file = getattr(dispatcher._cache, "_cache_file", None)
+    if cache_file is None:  # numba's NullCache: compiled in memory in every process
+        return True
+    try:
+        index = cache_file._load_index()  # {} when missing or stale (numba's own rule)
+        magic = dispatcher.targetctx.codegen().magic_tuple()
+    except Exception:  # noqa: BLE001 - an unreadable index: numba will compile (and rewrite it)
+        return True
+    return not any(key[1] == magic for key in index)
+
+
+def cache_dir(dispatcher) -> str | None:
+    """Where numba keeps `dispatcher`'s compiled code (None: in memory only)."""
+    cache_file = getattr(dispatcher._cache, "_cache_file", None)
+    return None if cache_file is None else str(cache_file._cache_path)
+
+
+def cold_kernels(dispatchers) -> list:
+    """The dispatchers among `dispatchers` whose next call compiles."""
+    return [d for d in dispatchers if is_cold(d)]
+
+
+def notice_if_cold(command: str, what: str, spec: dict, stream=None) -> bool:
+    """Print one line to stderr when the command's kernels (`spec`) compile in this run; True when it did."""
+    cold = cold_kernels(entry_points(spec))
+    if not cold:
+        return False
+    where = cache_dir(cold[0])
+    cached = f"cached in {where}" if where else "not cached: the kernel cache is in use by another version"
+    print(f"vleo {command}: compiling {what} once for this machine (about a minute; {cached}; "
+          "`vleo compile` does it ahead)", file=stream or sys.stderr, flush=True)
+    return True
