@@ -29,7 +29,7 @@ LAYERS = (
     ("vleo.study",),
     ("vleo.plots",),
     ("vleo.runtime",),
-    ("vleo.preflight", "vleo.commands"),
+    ("vleo.preflight", "vleo.first_run", "vleo.commands"),
     ("vleo.cli", "vleo.__main__"),
 )
 DRAWING = ("matplotlib", "mpl_toolkits")

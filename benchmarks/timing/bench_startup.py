@@ -1,6 +1,6 @@
 """Start-up of the command line against numpy + numba's own import, in paired runs (issue 42, item 1).
 
-    PYTHONPATH=src python benchmarks/timing/bench_startup.py [--repeats 7] [--particles 10000]
+    PYTHONPATH=src python benchmarks/timing/bench_startup.py [--repeats 7] [--particles 10000] [--src DIR]
 
 Three commands, each a fresh process, run one after the other in every round (so the host's drift touches
 all three alike): `python -c "import numpy, numba"` (the floor of any numba program), `vleo --help`, and a
@@ -25,8 +25,7 @@ ROOT = Path(__file__).resolve().parents[2]
 VLEO = "import sys\nfrom vleo.cli import main\nsys.exit(main(sys.argv[1:]))"  # what the `vleo` script runs
 
 
-def _env() -> dict:
-    src = str(ROOT / "src")
+def _env(src: str) -> dict:
     return dict(os.environ, PYTHONPATH=src + (os.pathsep + os.environ["PYTHONPATH"] if os.environ.get("PYTHONPATH")
                                               else ""))
 
@@ -44,8 +43,10 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--repeats", type=int, default=7, help="rounds of the three commands (default 7)")
     ap.add_argument("--particles", type=int, default=10_000, help="particles of the vleo dsmc run (default 1e4)")
+    ap.add_argument("--src", default=str(ROOT / "src"),
+                    help="the vleo source tree to time (default: this tree's src; another checkout's for a before/after)")
     args = ap.parse_args(argv)
-    env = _env()
+    env = _env(args.src)
     py = sys.executable
     with tempfile.TemporaryDirectory() as tmp:
         mesh = Path(tmp) / "reference.stl"

@@ -62,9 +62,27 @@ def _large_mesh(path: Path) -> None:
     mesh.export(path)
 
 
-def run(args) -> int:
-    from vleo.cli import main
+def _main(argv) -> int:
+    """`vleo ARGV` in this process: the command's parser, its declared limits, its run (what vleo.cli.main does,
+    without the signal handling that the outer `vleo compile` has set up)."""
+    import argparse
+    import importlib
 
+    from vleo.errors import VleoInputError
+
+    parser = argparse.ArgumentParser(prog="vleo")
+    sub = parser.add_subparsers(dest="command")
+    importlib.import_module(f"vleo.commands.{argv[0]}").add_parser(sub)
+    args = parser.parse_args(argv)
+    try:
+        pf.check_parsed(sub.choices[argv[0]], args)
+        return int(args.func(args) or 0)
+    except VleoInputError as exc:
+        print(f"vleo {argv[0]}: error: {exc}", file=sys.stderr)
+        return 2
+
+
+def run(args) -> int:
     t_all = time.perf_counter()
     threads = [] if args.threads is None else ["--threads", str(args.threads)]
     with tempfile.TemporaryDirectory(prefix="vleo-compile-") as tmp:
@@ -79,7 +97,7 @@ def run(args) -> int:
                     argv = argv + threads
                 err = io.StringIO()
                 with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(err):
-                    rc = main(argv)
+                    rc = _main(argv)
                 if rc:
                     print(" failed", flush=True)
                     sys.stderr.write(err.getvalue())
