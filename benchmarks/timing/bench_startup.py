@@ -6,7 +6,8 @@ Three commands, each a fresh process, run one after the other in every round (so
 all three alike): `python -c "import numpy, numba"` (the floor of any numba program), `vleo --help`, and a
 `vleo dsmc` of the reference body (`vleo mesh --reference`, built once beforehand) with --particles
 particles. One untimed `vleo dsmc` first warms numba's cache (a cold cache compiles for about a minute; the
-script says so when that happened). Prints each command's median wall time over the rounds and the two
+script says so when that happened). `--base DIR` times another checkout's `vleo --help` and `vleo dsmc` in the
+same rounds (before/after). Prints each command's median wall time over the rounds and the two
 ratios help / (numpy + numba) and dsmc / (numpy + numba); the goals are 0.5 and 2. Written to
 docs/benchmarks.md by hand, with date and machine; never asserted in tests."""
 
@@ -30,6 +31,14 @@ def _env(src: str) -> dict:
                                               else ""))
 
 
+def _commands(py: str, mesh: Path, out: Path, particles: int) -> dict:
+    return {
+        "vleo --help": [py, "-c", VLEO, "--help"],
+        "vleo dsmc": [py, "-c", VLEO, "dsmc", str(mesh), "--alpha-t", "1", "--g", "1", "--particles", str(particles),
+                      "--seed", "1", "--out", str(out)],
+    }
+
+
 def _wall(argv, env) -> float:
     t0 = time.perf_counter()
     res = subprocess.run(argv, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
@@ -44,7 +53,10 @@ def main(argv=None) -> int:
     ap.add_argument("--repeats", type=int, default=7, help="rounds of the three commands (default 7)")
     ap.add_argument("--particles", type=int, default=10_000, help="particles of the vleo dsmc run (default 1e4)")
     ap.add_argument("--src", default=str(ROOT / "src"),
-                    help="the vleo source tree to time (default: this tree's src; another checkout's for a before/after)")
+                    help="the vleo source tree to time (default: this tree's src)")
+    ap.add_argument("--base", default=None,
+                    help="another checkout's src (e.g. `git archive REV src | tar -x -C DIR`): its help and dsmc "
+                         "runs join every round, for a before/after in the same rounds")
     args = ap.parse_args(argv)
     env = _env(args.src)
     py = sys.executable
@@ -52,28 +64,32 @@ def main(argv=None) -> int:
         mesh = Path(tmp) / "reference.stl"
         subprocess.run([py, "-c", VLEO, "mesh", "--reference", "--out", str(mesh)], env=env, check=True,
                        stdout=subprocess.DEVNULL)
-        commands = {
-            "numpy+numba": [py, "-c", "import numpy, numba"],
-            "vleo --help": [py, "-c", VLEO, "--help"],
-            "vleo dsmc": [py, "-c", VLEO, "dsmc", str(mesh), "--alpha-t", "1", "--g", "1", "--particles",
-                          str(args.particles), "--seed", "1", "--out", str(Path(tmp) / "dsmc.json")],
-        }
-        warm = subprocess.run(commands["vleo dsmc"], env=env, capture_output=True, text=True)
-        if warm.returncode:
-            raise RuntimeError(warm.stderr[-2000:])
-        if "compiling" in warm.stderr:
-            print("(the warm-up run compiled the DSMC kernels: numba's cache was cold)")
-        times = {name: [] for name in commands}
+        runs = {"numpy+numba": ([py, "-c", "import numpy, numba"], env)}
+        runs.update({name: (cmd, env) for name, cmd in _commands(py, mesh, Path(tmp) / "d.json", args.particles).items()})
+        if args.base:
+            base_env = _env(args.base)
+            runs.update({f"{name} (base)": (cmd, base_env)
+                         for name, cmd in _commands(py, mesh, Path(tmp) / "b.json", args.particles).items()})
+        for name in [n for n in runs if "dsmc" in n]:  # warm numba's cache (a cold one compiles ~1 min)
+            cmd, e = runs[name]
+            t0 = time.perf_counter()
+            warm = subprocess.run(cmd, env=e, capture_output=True, text=True)
+            if warm.returncode:
+                raise RuntimeError(warm.stderr[-2000:])
+            if time.perf_counter() - t0 > 20:
+                print(f"(the warm-up of {name} compiled its kernels: numba's cache was cold)")
+        times = {name: [] for name in runs}
         for _ in range(args.repeats):
-            for name, cmd in commands.items():
-                times[name].append(_wall(cmd, env))
+            for name, (cmd, e) in runs.items():
+                times[name].append(_wall(cmd, e))
     med = {name: statistics.median(t) for name, t in times.items()}
     print(f"{args.repeats} paired rounds, {os.cpu_count()} CPUs, {sys.version.split()[0]}; medians (min-max), s:")
     for name, t in times.items():
-        print(f"  {name:12s} {med[name]:.3f} ({min(t):.3f}-{max(t):.3f})")
+        print(f"  {name:18s} {med[name]:.3f} ({min(t):.3f}-{max(t):.3f})")
     base = med["numpy+numba"]
-    print(f"help / numpy+numba = {med['vleo --help'] / base:.2f} (goal <= 0.5)")
-    print(f"dsmc / numpy+numba = {med['vleo dsmc'] / base:.2f} (goal <= 2)")
+    for tag in ("", " (base)") if args.base else ("",):
+        print(f"help{tag} / numpy+numba = {med['vleo --help' + tag] / base:.2f} (goal <= 0.5)")
+        print(f"dsmc{tag} / numpy+numba = {med['vleo dsmc' + tag] / base:.2f} (goal <= 2)")
     return 0
 
 

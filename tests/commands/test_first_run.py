@@ -90,9 +90,9 @@ def test_entry_points_are_what_a_run_compiles(tmp_path, capsys):
     assert json.loads((tmp_path / "r.json").read_text())["n_particles"] > 0
 
 
-@pytest.mark.slow
 def test_cold_dsmc_prints_one_notice(tmp_path):
-    """A real cold run (NUMBA_CACHE_DIR empty): `vleo dsmc` prints the notice once, then compiles and runs."""
+    """A real cold run (NUMBA_CACHE_DIR empty): `vleo dsmc` prints the notice once, then compiles and runs
+    (about 40 s on 2 cores: it compiles the DSMC kernels)."""
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"), PYTHONPATH=str(ROOT / "src"))
     code = "import sys\nfrom vleo.cli import main\nsys.exit(main(sys.argv[1:]))"
     vleo = [sys.executable, "-c", code]
