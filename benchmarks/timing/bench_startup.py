@@ -7,8 +7,9 @@ all three alike): `python -c "import numpy, numba"` (the floor of any numba prog
 `vleo dsmc` of the reference body (`vleo mesh --reference`, built once beforehand) with --particles
 particles. One untimed `vleo dsmc` first warms numba's cache (a cold cache compiles for about a minute; the
 script says so when that happened). `--base DIR` times another checkout's `vleo --help` and `vleo dsmc` in the
-same rounds (before/after). Prints each command's median wall time over the rounds and the two
-ratios help / (numpy + numba) and dsmc / (numpy + numba); the goals are 0.5 and 2. Written to
+same rounds (before/after). Prints each command's median wall and CPU time over the rounds and the two
+ratios help / (numpy + numba) and dsmc / (numpy + numba) (of the medians, and the median of each round's ratio);
+the goals are 0.5 and 2. Written to
 docs/benchmarks.md by hand, with date and machine; never asserted in tests."""
 
 from __future__ import annotations
@@ -27,7 +28,10 @@ VLEO = "import sys\nfrom vleo.cli import main\nsys.exit(main(sys.argv[1:]))"  # 
 
 
 def _env(src: str) -> dict:
-    return dict(os.environ, PYTHONPATH=src + (os.pathsep + os.environ["PYTHONPATH"] if os.environ.get("PYTHONPATH")
+    """The children's environment: `src` first on the path, bytecode written as a user's Python does (an
+    environment that sets PYTHONDONTWRITEBYTECODE recompiles every vleo module in every process, ~0.1 s)."""
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    return dict(env, PYTHONPATH=src + (os.pathsep + os.environ["PYTHONPATH"] if os.environ.get("PYTHONPATH")
                                               else ""))
 
 
@@ -39,13 +43,17 @@ def _commands(py: str, mesh: Path, out: Path, particles: int) -> dict:
     }
 
 
-def _wall(argv, env) -> float:
+def _timed(argv, env) -> tuple[float, float]:
+    """(wall, CPU) seconds of one run of argv: CPU is the child's own user + system time (os.wait4), the
+    figure to read on a loaded host; wall is what a user waits."""
     t0 = time.perf_counter()
-    res = subprocess.run(argv, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    dt = time.perf_counter() - t0
-    if res.returncode:
-        raise RuntimeError(f"{argv[3:]} failed ({res.returncode}): {res.stderr[-2000:]}")
-    return dt
+    proc = subprocess.Popen(argv, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    _, status, usage = os.wait4(proc.pid, 0)
+    wall = time.perf_counter() - t0
+    proc.returncode = os.waitstatus_to_exitcode(status)
+    if proc.returncode:
+        raise RuntimeError(f"{argv[3:]} failed ({proc.returncode})")
+    return wall, usage.ru_utime + usage.ru_stime
 
 
 def main(argv=None) -> int:
@@ -79,17 +87,25 @@ def main(argv=None) -> int:
             if time.perf_counter() - t0 > 20:
                 print(f"(the warm-up of {name} compiled its kernels: numba's cache was cold)")
         times = {name: [] for name in runs}
+        cpu = {name: [] for name in runs}
         for _ in range(args.repeats):
             for name, (cmd, e) in runs.items():
-                times[name].append(_wall(cmd, e))
+                wall, used = _timed(cmd, e)
+                times[name].append(wall)
+                cpu[name].append(used)
     med = {name: statistics.median(t) for name, t in times.items()}
-    print(f"{args.repeats} paired rounds, {os.cpu_count()} CPUs, {sys.version.split()[0]}; medians (min-max), s:")
+    med_cpu = {name: statistics.median(t) for name, t in cpu.items()}
+    print(f"{args.repeats} paired rounds, {os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.1f}, Python "
+          f"{sys.version.split()[0]}; medians (min-max), s:")
     for name, t in times.items():
-        print(f"  {name:18s} {med[name]:.3f} ({min(t):.3f}-{max(t):.3f})")
-    base = med["numpy+numba"]
+        print(f"  {name:18s} wall {med[name]:.3f} ({min(t):.3f}-{max(t):.3f})  CPU {med_cpu[name]:.3f}")
+    goals = {"vleo --help": 0.5, "vleo dsmc": 2.0}
     for tag in ("", " (base)") if args.base else ("",):
-        print(f"help{tag} / numpy+numba = {med['vleo --help' + tag] / base:.2f} (goal <= 0.5)")
-        print(f"dsmc{tag} / numpy+numba = {med['vleo dsmc' + tag] / base:.2f} (goal <= 2)")
+        for name, goal in goals.items():
+            rounds = [a / b for a, b in zip(times[name + tag], times["numpy+numba"])]
+            print(f"{name + tag} / numpy+numba: wall medians {med[name + tag] / med['numpy+numba']:.2f}, median of "
+                  f"the rounds' ratios {statistics.median(rounds):.2f}, CPU medians "
+                  f"{med_cpu[name + tag] / med_cpu['numpy+numba']:.2f} (goal <= {goal:g})")
     return 0
 
 
