@@ -26,10 +26,9 @@ DSMC_ENTRY_POINTS = {
     "vleo.dsmc.trace": ("trace_chunk",),
     "vleo.physics.erf": ("_erf_array",),
 }
-# the panel model's kernels (vleo.aero: the exact Maxwell wall's assembly and erf of arrays)
+# the panel model's kernel (vleo.aero, vleo.stability: the exact Maxwell wall's assembly; the rest is numpy)
 AERO_ENTRY_POINTS = {
     "vleo.walls.maxwell_assemble": ("assemble_tabulated",),
-    "vleo.physics.erf": ("_erf_array",),
 }
 
 
@@ -67,13 +66,13 @@ def cold_kernels(dispatchers) -> list:
     return [d for d in dispatchers if is_cold(d)]
 
 
-def notice_if_cold(command: str, what: str, spec: dict, stream=None) -> bool:
+def notice_if_cold(command: str, what: str, spec: dict, how_long: str = "about a minute", stream=None) -> bool:
     """Print one line to stderr when the command's kernels (`spec`) compile in this run; True when it did."""
     cold = cold_kernels(entry_points(spec))
     if not cold:
         return False
     where = cache_dir(cold[0])
     cached = f"cached in {where}" if where else "not cached: the kernel cache is in use by another version"
-    print(f"vleo {command}: compiling {what} once for this machine (about a minute; {cached}; "
+    print(f"vleo {command}: compiling {what} once for this machine ({how_long}; {cached}; "
           "`vleo compile` does it ahead)", file=stream or sys.stderr, flush=True)
     return True

@@ -105,6 +105,27 @@ def test_cold_dsmc_prints_one_notice(tmp_path):
     notices = [line for line in res.stderr.splitlines() if "compiling" in line]
     assert len(notices) == 1 and str(tmp_path / "cache") in notices[0]
     assert list((tmp_path / "cache").rglob("trace.trace_chunk-*.nbi"))
+    # the run compiled every entry point the detector reads: the next process finds them warm
+    again = subprocess.run([sys.executable, "-c", _NOTICE], capture_output=True, text=True, env=env, timeout=120)
+    assert again.returncode == 0 and again.stdout.strip() == "False" and again.stderr == "", again.stderr
+
+
+def test_cold_aero_prints_one_notice_then_none(tmp_path):
+    """`vleo aero` (Maxwell wall) on an empty NUMBA_CACHE_DIR: one notice, then it compiles its kernel (a few
+    seconds); a second run in the same cache prints none."""
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"), PYTHONPATH=str(ROOT / "src"))
+    code = "import sys\nfrom vleo.cli import main\nsys.exit(main(sys.argv[1:]))"
+    vleo = [sys.executable, "-c", code]
+    subprocess.run([*vleo, "mesh", "--reference", "--n-around", "16", "--out", str(tmp_path / "ref.stl")],
+                   check=True, capture_output=True, env=env)
+    notices = []
+    for i in range(2):
+        res = subprocess.run([*vleo, "aero", str(tmp_path / "ref.stl"), "--alpha-t", "1", "--g", "1", "--out",
+                              str(tmp_path / f"db{i}.csv")], capture_output=True, text=True, env=env, timeout=300)
+        assert res.returncode == 0, res.stderr
+        notices.append([line for line in res.stderr.splitlines() if "compiling" in line])
+    assert len(notices[0]) == 1 and notices[0][0].startswith("vleo aero: compiling the panel model's kernel")
+    assert notices[1] == []
 
 
 def test_compile_help(capsys):

@@ -166,7 +166,7 @@ def run(args) -> int:
         if args.model == "maxwell":  # the exact Maxwell wall's panel model is compiled (numba); the others are numpy
             from vleo.first_run import AERO_ENTRY_POINTS, notice_if_cold
 
-            notice_if_cold("aero", "the panel model's kernels", AERO_ENTRY_POINTS)
+            notice_if_cold("aero", "the panel model's kernel", AERO_ENTRY_POINTS, "a few seconds")
         table = shared_wall_table(atm, surface) if args.model == "maxwell" else None  # once per surface
         df = database(am, atm, surface, aoa, beta, args.model, cg, args.a_ref, args.l_ref, args.shading,
                       args.shading_samples, table)

@@ -72,7 +72,7 @@ def run(args) -> int:
         atm = free_stream(args)
         from vleo.first_run import AERO_ENTRY_POINTS, notice_if_cold
 
-        notice_if_cold("stability", "the panel model's kernels", AERO_ENTRY_POINTS)  # the Maxwell wall's
+        notice_if_cold("stability", "the panel model's kernel", AERO_ENTRY_POINTS, "a few seconds")
         from vleo.aero import AeroMesh
         from vleo.aero.stability import resolve_cg, stability
         from vleo.geometry.mesh_checks import check_size
