@@ -10,10 +10,10 @@ kernel does not use the disk cache at all (vleo.dsmc._cache turns it off for a p
 stale and in use by others: that process compiles in memory). Reading an index costs well under a
 millisecond; a kernel that is loaded from a warm cache costs about 0.05-0.3 s, one that is compiled 1-60 s.
 
-The entry points named below are the kernels that Python calls in every run of the command (the kernels
-they call are compiled into them); a cold one means the run compiles. A code path that only some runs take
-(the field maps, first flights in entry order on large meshes) compiles when first taken; `vleo compile`
-takes those paths too."""
+The entry points named below are the kernels that Python calls in a run of the command (the kernels they
+call are compiled with them); a cold one means the run compiles. Meshes of SORTED_FIRST_MIN_TRIANGLES
+(vleo.dsmc.api) or more take a road of their own (first flights in entry order, four more kernels), checked
+for those meshes only; `vleo compile` takes both roads."""
 
 from __future__ import annotations
 
@@ -26,6 +26,9 @@ DSMC_ENTRY_POINTS = {
     "vleo.dsmc.trace": ("trace_chunk",),
     "vleo.physics.erf": ("_erf_array",),
 }
+# on meshes of SORTED_FIRST_MIN_TRIANGLES or more: those and the first flights' (vleo.dsmc.trace.first_flights)
+DSMC_LARGE_MESH_ENTRY_POINTS = {**DSMC_ENTRY_POINTS, "vleo.dsmc.trace": DSMC_ENTRY_POINTS["vleo.dsmc.trace"] + (
+    "inject_first_flights", "entry_order", "cast_in_order", "to_particle_order")}
 # the panel model's kernel (vleo.aero, vleo.stability: the exact Maxwell wall's assembly; the rest is numpy)
 AERO_ENTRY_POINTS = {
     "vleo.walls.maxwell_assemble": ("assemble_tabulated",),

@@ -90,9 +90,10 @@ def test_entry_points_are_what_a_run_compiles(tmp_path, capsys):
     assert json.loads((tmp_path / "r.json").read_text())["n_particles"] > 0
 
 
+@pytest.mark.slow
 def test_cold_dsmc_prints_one_notice(tmp_path):
     """A real cold run (NUMBA_CACHE_DIR empty): `vleo dsmc` prints the notice once, then compiles and runs
-    (about 40 s on 2 cores: it compiles the DSMC kernels)."""
+    (40-90 s on 2 cores: it compiles the DSMC kernels)."""
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"), PYTHONPATH=str(ROOT / "src"))
     code = "import sys\nfrom vleo.cli import main\nsys.exit(main(sys.argv[1:]))"
     vleo = [sys.executable, "-c", code]
@@ -126,6 +127,17 @@ def test_cold_aero_prints_one_notice_then_none(tmp_path):
         notices.append([line for line in res.stderr.splitlines() if "compiling" in line])
     assert len(notices[0]) == 1 and notices[0][0].startswith("vleo aero: compiling the panel model's kernel")
     assert notices[1] == []
+
+
+def test_large_mesh_entry_points_extend_the_plain_ones():
+    """The large meshes' check reads every plain entry point and the four first-flight kernels (a dict merge
+    that dropped trace_chunk would let a cold large-mesh run pass as warm)."""
+    from vleo.first_run import DSMC_LARGE_MESH_ENTRY_POINTS
+
+    plain = {(m, n) for m, names in DSMC_ENTRY_POINTS.items() for n in names}
+    large = {(m, n) for m, names in DSMC_LARGE_MESH_ENTRY_POINTS.items() for n in names}
+    assert plain < large and len(large - plain) == 4
+    assert all(callable(k) for k in entry_points(DSMC_LARGE_MESH_ENTRY_POINTS))
 
 
 def test_compile_help(capsys):

@@ -139,8 +139,9 @@ def check_options(args) -> None:
 
 def run(args) -> int:
     from vleo.dsmc import run_dsmc
+    from vleo.dsmc.api import SORTED_FIRST_MIN_TRIANGLES
     from vleo.dsmc.memory import check_memory
-    from vleo.first_run import DSMC_ENTRY_POINTS, notice_if_cold
+    from vleo.first_run import DSMC_ENTRY_POINTS, DSMC_LARGE_MESH_ENTRY_POINTS, notice_if_cold
     from vleo.geometry.mesh_checks import check_size
     from vleo.geometry.mesh_io import read_dsmc_mesh
     from vleo.physics.atmosphere import Atmosphere
@@ -166,7 +167,8 @@ def run(args) -> int:
         check_size(mesh, f"mesh {args.mesh!r}", warnings)
         check_memory(len(mesh.faces), f"mesh {args.mesh!r}")
         progress = sys.stderr.isatty() and not args.no_progress
-        notice_if_cold("dsmc", "the DSMC kernels", DSMC_ENTRY_POINTS)
+        large = len(mesh.faces) >= SORTED_FIRST_MIN_TRIANGLES  # the large meshes' road: four kernels more
+        notice_if_cold("dsmc", "the DSMC kernels", DSMC_LARGE_MESH_ENTRY_POINTS if large else DSMC_ENTRY_POINTS)
         res = run_dsmc(mesh, atm, surface, args.particles, seed=args.seed, aoa_deg=args.aoa,
                        sideslip_deg=args.sideslip, a_ref_m2=args.a_ref,
                        threads=args.threads, batches=args.batches, field=field, progress=progress,
