@@ -1,5 +1,5 @@
-"""The compiled kernels' first run: is numba's disk cache cold for a command's kernels (then the command says,
-in one line, that it compiles them now), and `vleo compile`, which compiles them all ahead.
+"""The compiled kernels' first run: is numba's disk cache cold for a command's kernels? Then the command says,
+in one line, that it compiles them now; `vleo compile` (vleo.commands.compile) compiles them all ahead.
 
 Coldness is read from numba's own cache index, without compiling or loading anything: each cached kernel
 (`@njit(cache=True)`) has an index file `<module>.<function>-<line>.pyXY.nbi` in its cache directory (the
@@ -8,7 +8,8 @@ written for and one entry per compiled signature and machine. A kernel is cold w
 stale (another source stamp, another numba) or holds no entry for this machine's code generator, or when the
 kernel does not use the disk cache at all (vleo.dsmc._cache turns it off for a process when the cache is
 stale and in use by others: that process compiles in memory). Reading an index costs well under a
-millisecond; a kernel that is loaded from a warm cache costs about 0.05-0.3 s, one that is compiled 1-60 s.
+millisecond; loading a kernel from a warm cache 0.01-0.05 s (after numba's one-time set-up of its CPU target,
+~0.4 s, which any numba call pays), compiling one 3 s (the panel model's) to about a minute (`trace_chunk`).
 
 The entry points named below are the kernels that Python calls in a run of the command (the kernels they
 call are compiled with them); a cold one means the run compiles. Meshes of SORTED_FIRST_MIN_TRIANGLES
