@@ -11,7 +11,7 @@ from vleo.study.grid import BASELINE, Case, fmt_surface, parse_body
 
 COLUMNS = ["body", "kind", "alpha_t", "g", "scenario", "start_km", "reentry_km", "start_date", "inclination_deg",
            "mass_kg", "convex", "cda_dsmc_m2", "panel_scale", "cda_start_m2", "beta_start_kg_m2", "lifetime_d",
-           "dlifetime_pct", "dlifetime_same_surface_pct", "lifetime_eq4_d", "decay_over_eq4", "reentered"]
+           "dlifetime_pct", "dlifetime_same_surface_pct", "lifetime_eq4_d", "decay_over_eq4", "reentered", "censored", "horizon_d"]
 
 
 CYCLE_END_MARGIN_S = 62 * 86400.0  # the last MSIS and C_D A blocks reach up to 60 days past the time reached
@@ -113,7 +113,7 @@ def scenario_rows(models, mass_kg: float, scenario_name: str, start_kms, start_d
     altitude, body; {(body, alpha_t, g, scenario, start_km): DecayResult}). `masses` ({body: kg}, the user bodies'
     custom_bodies.<name>.mass_kg) overrides `mass_kg` body by body. The scenarios are independent
     (each has its own atmosphere cache), so a study may run them in separate processes."""
-    from vleo.orbit.decay import YEAR_S, decay
+    from vleo.orbit.decay import DAY_S, YEAR_S, decay
     from vleo.orbit.solar import parse_date
     from vleo.orbit.solar import scenario as make_scenario
     from vleo.physics.lifetime import lifetime_days
@@ -126,6 +126,7 @@ def scenario_rows(models, mass_kg: float, scenario_name: str, start_kms, start_d
     if scen.coverage is not None:  # stop (no re-entry) before the solar-cycle model ends
         left = (scen.coverage[1] - parse_date(start_date)) / np.timedelta64(1, "s") - CYCLE_END_MARGIN_S
         years = min(years, left / YEAR_S)
+    horizon_d = years * YEAR_S / DAY_S
     for start_km in map(float, start_kms):
         for body, alpha_t, g, model, meta in models:
             mass_kg = body_mass(masses, body, default_mass)
@@ -141,8 +142,9 @@ def scenario_rows(models, mass_kg: float, scenario_name: str, start_kms, start_d
                         "cda_dsmc_m2": meta["dsmc_cda_m2"],
                         "panel_scale": meta["scale"], "cda_start_m2": float(r.cda_m2[0]),
                         "beta_start_kg_m2": mass_kg / float(r.cda_m2[0]),
-                        "lifetime_d": r.lifetime_d if r.reentered else np.inf, "lifetime_eq4_d": eq4,
-                        "reentered": bool(r.reentered)})
+                        # censored: flown to the horizon without re-entry; the lifetime is at least the horizon
+                        "lifetime_d": r.lifetime_d if r.reentered else horizon_d, "lifetime_eq4_d": eq4,
+                        "reentered": bool(r.reentered), "censored": not r.reentered, "horizon_d": horizon_d})
     return out, results
 
 
@@ -155,16 +157,20 @@ def decay_table(rows, start_kms, scenarios):
     c_order = {str(n): i for i, n in enumerate(scenarios)}
     rows = sorted(rows, key=lambda r: (s_order[float(r["start_km"])], c_order[r["scenario"]]))  # stable: bodies
     df = pd.DataFrame(rows)
+    if "censored" not in df:  # rows written before the censoring columns: re-entry within the horizon or not
+        df["censored"] = ~df["reentered"].astype(bool)
+        df["horizon_d"] = np.nan
     df["dlifetime_pct"] = np.nan
     df["dlifetime_same_surface_pct"] = np.nan
     ref = df[df["body"] == BASELINE[0]]
     for i, row in df.iterrows():
         same = ref[(ref["scenario"] == row["scenario"]) & (ref["start_km"] == row["start_km"])]
         base = same[(same["alpha_t"] == BASELINE[1]) & (same["g"] == BASELINE[2])]
-        if len(base):
+        # against a censored reference the change is unknown (empty); a censored body's is a lower bound
+        if len(base) and not base["censored"].iloc[0]:
             df.at[i, "dlifetime_pct"] = 100.0 * (row["lifetime_d"] / base["lifetime_d"].iloc[0] - 1.0)
         own = same[(same["alpha_t"] == row["alpha_t"]) & (same["g"] == row["g"])]
-        if len(own):
+        if len(own) and not own["censored"].iloc[0]:
             df.at[i, "dlifetime_same_surface_pct"] = 100.0 * (row["lifetime_d"] / own["lifetime_d"].iloc[0] - 1.0)
     df["decay_over_eq4"] = df["lifetime_d"] / df["lifetime_eq4_d"]
     return df[COLUMNS]
@@ -345,12 +351,20 @@ def altitude_curves(df, results, scenario: str = "moderate") -> tuple[dict, str]
 
 def decay_markdown(df) -> str:
     cols = ["body", "alpha_t", "g", "scenario", "start_km", "beta_start_kg_m2", "panel_scale", "lifetime_d",
-            "dlifetime_pct", "dlifetime_same_surface_pct", "lifetime_eq4_d"]
+            "dlifetime_pct", "dlifetime_same_surface_pct", "lifetime_eq4_d", "censored"]
     lines = ["# Lifetime through a decaying orbit (NRLMSISE-00, solar scenarios)", "",
              "dlifetime_pct: against the reference at alpha_T = g = 0.95 under the same scenario (the paper's "
              "convention); dlifetime_same_surface_pct: against the reference at the body's own surface. "
-             "lifetime_eq4_d: the paper's Eq. (4) for the same DSMC beta.", ""]
-    return "\n".join(lines + _md(df[cols])) + "\n"
+             "lifetime_eq4_d: the paper's Eq. (4) for the same DSMC beta. A censored body did not re-enter "
+             "within the integration horizon: its lifetime is `> horizon` (and its changes lower bounds); a "
+             "change against a censored reference is left empty.", ""]
+    out = df[cols].astype(object)
+    for i, r in df.iterrows():
+        if r["censored"]:
+            for c in ("lifetime_d", "dlifetime_pct", "dlifetime_same_surface_pct"):
+                if np.isfinite(r[c]):
+                    out.at[i, c] = f"> {r[c]:.4g}"
+    return "\n".join(lines + _md(out)) + "\n"
 
 
 __all__ = ["COLUMNS", "altitude_curves", "best_per_surface", "decay_cases", "decay_markdown", "decay_models",
