@@ -198,10 +198,13 @@ def test_decay_lifetimes_every_body_and_scenario(workdir):
     got = set(zip(df["body"], df["alpha_t"].round(2), df["scenario"], strict=True))
     assert got == expected and len(df) == len(expected) * len(dec["start_kms"])
     # finite wherever the body re-enters; only the specular ring (beta ~ 1e4 kg/m^2, Eq. 4: ~33 years) may
-    # outlive the 30-year horizon or the solar-cycle model (lifetime inf, reentered False)
+    # outlive the 30-year horizon or the solar-cycle model (censored: the horizon as lifetime, never inf)
     fin = df[df["reentered"]]
     assert np.isfinite(fin["lifetime_d"]).all() and (fin["lifetime_d"] > 0).all()
-    assert np.isinf(df.loc[~df["reentered"], "lifetime_d"]).all()
+    cens = df[df["censored"]]
+    assert (cens["censored"] == ~cens["reentered"]).all() and (df["censored"] == ~df["reentered"]).all()
+    assert (cens["lifetime_d"] == cens["horizon_d"]).all() and np.isfinite(df["lifetime_d"]).all()
+    assert (fin["lifetime_d"] < fin["horizon_d"]).all()
     assert (df.loc[~df["reentered"], "beta_start_kg_m2"] > 2000).all()
     assert df[df["body"] != "ring2"]["reentered"].all()
     assert not df["dlifetime_pct"].isna().any()  # every body against the reference at 0.95 (paper convention)
