@@ -26,6 +26,7 @@ LAYERS = (
     ("vleo.dsmc",),
     ("vleo.aero",),
     ("vleo.orbit",),
+    ("vleo.uncertainty",),
     ("vleo.study",),
     ("vleo.plots",),
     ("vleo.runtime",),

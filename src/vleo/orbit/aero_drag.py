@@ -169,6 +169,11 @@ class AeroPanel:
         g = self._gamma
         return float(np.sum(self._area * (p * g + tau * (1.0 - g * g))))
 
+    def drag_N(self, table) -> float:
+        """Drag (N) of one wall table (`vleo.walls.maxwell_table.WallTable`) on this body: per unit number
+        density for a single-species table. vleo.uncertainty weighs such tables at other surfaces."""
+        return self._drag(table)
+
     def _species_values(self, species: str) -> np.ndarray:
         """C_k at the (T, V) nodes, shape (N_T, N_V): drag per (n_k m_k V^2 / 2)."""
         vals = self._node_values.get(species)

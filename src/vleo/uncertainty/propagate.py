@@ -1,0 +1,186 @@
+"""Sampled lifetimes through the noise-free panel model and the decay, each sample a few array look-ups.
+
+The decay obeys da/dt = -sqrt(mu a) rho C_D A / m (`vleo.orbit.decay`). With the inputs of `inputs`:
+
+* density scale s, mass m and an accommodation factor f = C_D(alpha_T, g) / C_D(nominal) enter only as the
+  ballistic factor m / (s f): in an atmosphere frozen in time the lifetime is exactly
+  T = m / (s f) * G(h0),  G(h0) = int_{h_reentry}^{h0} da / (sqrt(mu a) rho C_D A),
+  so one cumulative integral per design and solar level serves every sample (no new table);
+* start altitude h0 reads G at another altitude (no new table);
+* F10.7 (and Ap with it) changes the atmosphere: a new orbit-mean NRLMSISE-00 profile, and the panel C_D A
+  along it, per solar level. Those are tabulated at `n_f107` levels and ln G is interpolated between
+  them by cubic Lagrange polynomials (the one input that needs new tables; its interpolation error is
+  measured in tests/uncertainty/test_propagate.py);
+* alpha_T and g change the panel model: C_D at the study free stream is exactly linear in g (the Maxwell wall
+  is diffuse with probability g, else specular), and the diffuse part is smooth in alpha_T, tabulated at
+  Chebyshev nodes (wall tables at one free stream, ~10 ms each). The factor f is applied at every altitude:
+  the altitude shape of C_D A is the nominal surface's (an approximation, docs/uncertainty.md).
+
+The frozen profile is the orbit mean at the start epoch. The time-resolved decay (season, cycle) differs from it
+by a factor, so each design's model is anchored to its own decay lifetime at the nominal inputs
+(`anchor = decay / frozen` there; `decay_lifetimes.csv`, moderate activity): at the nominal point the model
+returns the decay study's lifetime exactly, and the inputs move it by the frozen model's response."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from vleo.uncertainty.inputs import ap_of_f107
+
+DH_MSIS_KM = 2.0  # orbit-mean MSIS every 2 km (the decay's own fine grid, vleo.orbit.msis.MsisGrid.dh_km)
+DH_FINE_KM = 0.25  # the cumulative integral's grid (ln rho C_D A linear in between)
+_TABLES: dict = {}  # (species, alpha_t, g, T_w, T, V) -> single-species wall table at the study free stream
+
+
+def _species_table(species, alpha_t, g, t_w, atm):
+    from vleo.orbit.aero_drag import NODE_TABLE
+    from vleo.physics.atmosphere import Atmosphere
+    from vleo.walls import Surface
+    from vleo.walls.maxwell_table import wall_table
+
+    key = (species, float(alpha_t), float(g), float(t_w), float(atm.temperature_K), float(atm.velocity_m_s))
+    if key not in _TABLES:
+        _TABLES[key] = wall_table(Atmosphere(atm.temperature_K, atm.velocity_m_s, {species: 1.0}),
+                                  Surface(float(alpha_t), float(g), float(t_w)), **NODE_TABLE)
+    return _TABLES[key]
+
+
+def _cheb(n: int, lo: float, hi: float) -> np.ndarray:
+    return lo + 0.5 * (hi - lo) * (1.0 - np.cos(np.pi * np.arange(n) / (n - 1)))
+
+
+@dataclass
+class AccommodationFactor:
+    """f(alpha_T, g) = C_D(alpha_T, g) / C_D(nominal) of one body's panel model at the study free stream `atm`:
+    C_D = (1 - g) C_specular + g C_diffuse(alpha_T), C_diffuse at `n_alpha` Chebyshev nodes of alpha_range."""
+
+    panel: object  # vleo.orbit.aero_drag.AeroPanel (its incidence classes)
+    atm: object
+    nominal: tuple
+    alpha_range: tuple
+    wall_temperature_K: float = 300.0
+    n_alpha: int = 7
+    _interp: object = field(default=None, init=False, repr=False)
+
+    def _cd(self, alpha_t, g_diffuse: float) -> float:
+        dens = dict(zip(self.atm.species, self.atm.number_densities, strict=True))
+        drag = sum(dens[s] * self.panel.drag_N(_species_table(s, alpha_t, g_diffuse, self.wall_temperature_K,
+                                                              self.atm)) for s in self.atm.species)
+        return drag / self.atm.dynamic_pressure_Pa
+
+    def __post_init__(self):
+        from scipy.interpolate import BarycentricInterpolator
+
+        lo, hi = map(float, self.alpha_range)
+        self.c_spec = self._cd(0.5, 0.0)  # specular: alpha_T plays no part
+        if hi > lo:
+            nodes = _cheb(self.n_alpha, lo, hi)
+            self._interp = BarycentricInterpolator(nodes, [self._cd(a, 1.0) for a in nodes])
+        else:
+            c = self._cd(lo, 1.0)
+            self._interp = lambda a: np.full(np.shape(a), c)
+        self.c_nominal = float(self.cd(*self.nominal))
+
+    def cd(self, alpha_t, g):
+        """Panel C_D A (m^2) at the study free stream."""
+        return (1.0 - np.asarray(g)) * self.c_spec + np.asarray(g) * self._interp(np.asarray(alpha_t, float))
+
+    def __call__(self, alpha_t, g):
+        return self.cd(alpha_t, g) / self.c_nominal
+
+
+def frozen_profile(model, f107: float, start_date: str, inclination_deg: float, reentry_km: float,
+                   top_km: float) -> tuple[np.ndarray, np.ndarray]:
+    """(altitudes km, G s/kg): the cumulative integral of da / (sqrt(mu a) rho C_D A) from re-entry up, in the
+    orbit-mean NRLMSISE-00 at the start epoch at constant F10.7 = F10.7a = f107 and Ap(f107), C_D A of `model`
+    (any drag model with cda_m2_many, e.g. the DSMC-scaled panel model) on each free stream there."""
+    from scipy.integrate import cumulative_trapezoid
+
+    from vleo.orbit import msis
+    from vleo.orbit.decay import circular_speed
+    from vleo.orbit.solar import parse_date
+    from vleo.orbit.solar import scenario as make_scenario
+    from vleo.physics.atmosphere import Atmosphere
+    from vleo.physics.constants import MU_EARTH, R_EARTH
+
+    scen = make_scenario({"f107": float(f107), "f107a": float(f107), "ap": float(ap_of_f107(f107))})
+    h = np.arange(np.floor(reentry_km), np.ceil(top_km) + DH_MSIS_KM, DH_MSIS_KM)
+    rho, n, temp, *_ = msis.orbit_mean_cached(parse_date(start_date), h, scen, inclination_deg)
+    v = circular_speed(R_EARTH + h * 1e3)
+    atms = [Atmosphere(float(temp[0, i]), float(v[i]), dict(zip(msis.SPECIES, map(float, n[0, i]))), float(h[i]))
+            for i in range(len(h))]
+    many = getattr(model, "cda_m2_many", None)
+    cda = np.asarray(many(atms) if many else [model.cda_m2(a) for a in atms], float)
+    ln_k = np.log(rho[0] * cda)
+    hf = np.arange(float(reentry_km), float(top_km) + DH_FINE_KM, DH_FINE_KM)
+    a = R_EARTH + hf * 1e3
+    integrand = 1e3 / (np.sqrt(MU_EARTH * a) * np.exp(np.interp(hf, h, ln_k)))  # per km of altitude
+    return hf, cumulative_trapezoid(integrand, hf, initial=0.0)
+
+
+@dataclass
+class LifetimeModel:
+    """One design's lifetime as a function of the inputs (module docstring). `profiles`: [(f107, altitudes,
+    G)] in ascending f107; `factor`: AccommodationFactor; `anchor`: decay / frozen at the nominal inputs."""
+
+    profiles: list
+    factor: object
+    horizon_d: float
+    anchor: float = 1.0
+
+    def _g(self, f107, h0):
+        """G at each sample's (f107, h0): linear in altitude on the fine grid, and ln G a cubic Lagrange
+        polynomial through the four nearest F10.7 levels (linear with three, constant with one)."""
+        f_nodes = np.array([p[0] for p in self.profiles])
+        ln_g = np.array([np.log(np.interp(h0, p[1], p[2])) for p in self.profiles])  # (n_f, n)
+        n_f = len(f_nodes)
+        if n_f == 1:
+            return np.exp(ln_g[0])
+        x = np.clip(np.asarray(f107, float), f_nodes[0], f_nodes[-1])
+        k = min(n_f, 4)
+        j = np.clip(np.searchsorted(f_nodes, x) - k // 2, 0, n_f - k)  # first of the k nodes around x
+        cols = np.arange(ln_g.shape[1])
+        out = np.zeros(ln_g.shape[1])
+        for a in range(k):
+            w = np.ones_like(x)
+            for b in range(k):
+                if b != a:
+                    w *= (x - f_nodes[j + b]) / (f_nodes[j + a] - f_nodes[j + b])
+            out += w * ln_g[j + a, cols]
+        return np.exp(out)
+
+    def frozen_d(self, v: dict) -> np.ndarray:
+        """Lifetime (days) of the frozen model, without the anchor or the horizon."""
+        h0 = np.atleast_1d(np.asarray(v["start_km"], float))
+        beta = np.asarray(v["mass"]) / (np.asarray(v["density_scale"]) * self.factor(v["alpha_t"], v["g"]))
+        return beta * self._g(v["f107"], h0) / 86400.0
+
+    def lifetime_d(self, v: dict) -> tuple[np.ndarray, np.ndarray]:
+        """(lifetime in days, capped at the horizon; censored flags) at input values v (`Inputs.values`)."""
+        t = self.anchor * self.frozen_d(v)
+        cens = t >= self.horizon_d
+        return np.where(cens, self.horizon_d, t), cens
+
+
+def build_model(model, inputs, atm, alpha_t: float, g: float, start_km: float, start_date: str,
+                inclination_deg: float, reentry_km: float, horizon_d: float, n_f107: int = 9, n_alpha: int = 7,
+                wall_temperature_K: float = 300.0) -> LifetimeModel:
+    """The LifetimeModel of one aligned body: `model` its DSMC-scaled panel drag (`Scaled(AeroPanel, factor)`,
+    vleo.study.decay_lifetimes.decay_models), `inputs` a vleo.uncertainty.inputs.Inputs, `atm` the study free
+    stream (where the accommodation factor is taken)."""
+    panel = getattr(model, "base", model)
+    lo, hi = inputs.f107_range()
+    f_nodes = np.linspace(lo, hi, max(int(n_f107), 2)) if hi > lo else np.array([lo])
+    top = start_km + float(inputs.spec["start_km"]["half_width_km"]) + DH_MSIS_KM
+    profiles = [(float(f), *frozen_profile(model, f, start_date, inclination_deg, reentry_km, top)) for f in f_nodes]
+    fac = AccommodationFactor(panel, atm, (float(alpha_t), float(g)), inputs.surface_range("alpha_t", alpha_t),
+                              wall_temperature_K, n_alpha)
+    return LifetimeModel(profiles, fac, float(horizon_d))
+
+
+def nominal_values(alpha_t, g, mass_kg, start_km, f107: float = 140.0) -> dict:
+    """The nominal inputs (moderate activity, unit density scale) as one sample."""
+    return {"alpha_t": np.array([alpha_t]), "g": np.array([g]), "f107": np.array([f107]),
+            "density_scale": np.array([1.0]), "mass": np.array([mass_kg]), "start_km": np.array([start_km])}
