@@ -48,6 +48,7 @@ include: "workflow/rules/stability.smk"
 include: "workflow/rules/appendages_functions.smk"
 include: "workflow/rules/appendages.smk"
 include: "workflow/rules/decay.smk"
+include: "workflow/rules/uncertainty.smk"
 include: "workflow/rules/freeform_functions.smk"
 include: "workflow/rules/freeform.smk"
 
@@ -108,4 +109,5 @@ rule all:
         rules.stability_table.output,
         app_targets(),
         DECAY_TARGETS,
+        UNCERTAINTY_TARGETS,
         freeform_targets(),

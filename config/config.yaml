@@ -74,6 +74,9 @@ dsmc:
 
 lifetime:
   altitude_km: 350.0
+  uncertainty:                   # beyond the paper: lifetimes as distributions (docs/uncertainty.md)
+    n_samples: 4096
+    n_sobol: 1024
 
 better_designs:                  # beyond the paper: designs of other objectives, flown beside the paper's
   objectives: [body, piclas]

@@ -11,6 +11,12 @@ grid:
   aoa_surface: 0.95
   aoa_bodies: [reference, opt-a-t25]
 
+lifetime:
+  uncertainty:                   # small samples: the percentile intervals and Sobol intervals are wide
+    n_samples: 256
+    n_sobol: 64
+    n_bootstrap: 50
+
 optimise:
   n_sections: 20
 

@@ -349,6 +349,92 @@ properties:
             enum: [aero, sentman]
             default: aero
             description: "drag model along the way: `aero`, the exact panel model of the DSMC's wall (vleo.aero), or `sentman` (the earlier stand-in); either is scaled to the body's DSMC C_D A at the study free stream"
+      uncertainty:
+        type: object
+        default: {}
+        additionalProperties: false
+        description: "beyond the paper (issue 40, docs/uncertainty.md): every decay lifetime as a distribution over uncertain inputs, quasi-Monte Carlo through the DSMC-scaled panel model and a frozen-atmosphere decay anchored to the decay study (results/tables/lifetime_uncertainty.{csv,md}, sensitivity.{csv,md}, figures/lifetime_distributions.png, sobol_indices.png); used when `lifetime.model` is `decay`"
+        properties:
+          enabled:
+            type: boolean
+            default: true
+            description: "false: no uncertainty step"
+          n_samples:
+            type: integer
+            enum: [64, 128, 256, 512, 1024, 2048, 4096, 8192, 16384]
+            default: 4096
+            description: "scrambled Sobol' points per body for the percentiles (a power of 2); the P5/P95 order-statistic interval narrows as 1/sqrt(n)"
+          n_sobol:
+            type: integer
+            enum: [32, 64, 128, 256, 512, 1024, 2048, 4096]
+            default: 1024
+            description: "Saltelli base sample N per body for the Sobol indices (N × (inputs + 2) evaluations, a power of 2)"
+          n_bootstrap:
+            type: integer
+            minimum: 10
+            maximum: 10000
+            default: 200
+            description: bootstrap resamples for the Sobol indices' confidence intervals
+          confidence:
+            type: number
+            exclusiveMinimum: 0
+            exclusiveMaximum: 1
+            default: 0.95
+            description: confidence level of the percentile intervals and the Sobol intervals
+          seed:
+            type: integer
+            minimum: 0
+            default: 0
+            description: seed of the Sobol' scrambling and the bootstrap
+          n_f107:
+            type: integer
+            minimum: 1
+            maximum: 65
+            default: 9
+            description: "F10.7 levels at which the atmosphere profile is tabulated (ln G cubic in between: ≤ 0.22 % at 9 levels over 65–250 sfu)"
+          inputs:
+            type: object
+            default: {}
+            additionalProperties: false
+            description: "the uncertain inputs (a zero spread holds one at its nominal value); defaults and their sources in docs/uncertainty.md"
+            properties:
+              alpha_t:
+                type: object
+                default: {}
+                additionalProperties: false
+                properties:
+                  half_width: {type: number, minimum: 0, maximum: 1, default: 0.05, description: "α_T uniform within ± this of the design's surface, cut to [0, 1]"}
+              g:
+                type: object
+                default: {}
+                additionalProperties: false
+                properties:
+                  half_width: {type: number, minimum: 0, maximum: 1, default: 0.05, description: "g uniform within ± this of the design's surface, cut to [0, 1]"}
+              f107:
+                type: object
+                default: {}
+                additionalProperties: false
+                properties:
+                  low: {type: number, minimum: 60, maximum: 400, default: 65.0, description: "F10.7 = F10.7a uniform from this (sfu; Ap follows F10.7 through the ISO 14222 levels)"}
+                  high: {type: number, minimum: 60, maximum: 400, default: 250.0, description: F10.7 upper end (sfu)}
+              density_scale:
+                type: object
+                default: {}
+                additionalProperties: false
+                properties:
+                  sigma_ln: {type: number, minimum: 0, maximum: 1, default: 0.15, description: "atmosphere density scale factor lognormal with median 1 and this σ of its logarithm (NRLMSISE-00's ~15 % 1-σ at 200–400 km)"}
+              mass:
+                type: object
+                default: {}
+                additionalProperties: false
+                properties:
+                  rel_sigma: {type: number, minimum: 0, maximum: 0.19, default: 0.02, description: mass normal with this relative 1-σ}
+              start_km:
+                type: object
+                default: {}
+                additionalProperties: false
+                properties:
+                  half_width_km: {type: number, minimum: 0, maximum: 50, default: 5.0, description: "start altitude uniform within ± this (km) of the decay's first start altitude"}
   cll:
     type: object
     default: {}
