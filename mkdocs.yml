@@ -71,6 +71,7 @@ nav:
       - aero.md
       - stability.md
       - orbit.md
+      - uncertainty.md
   - Speed:
       - speed.md
       - benchmarks.md

@@ -60,7 +60,7 @@ def test_anchor_reproduces_the_decay_at_the_nominal_inputs(study):
 def test_ranking_and_sensitivity(study):
     df, sens, _, _ = study
     # the slimmer body (0.64 of the cross-section) outlives the reference in every sample of common inputs
-    assert df.iloc[1]["p_outlives_reference"] == 1.0 and df.iloc[0]["p_outlives_reference"] == 0.5
+    assert df.iloc[1]["p_outlives_reference"] == 1.0 and np.isnan(df.iloc[0]["p_outlives_reference"])
     assert df["p_longest_at_surface"].tolist() == [0.0, 1.0]
     assert list(sens.columns) == SENS_COLUMNS and set(sens["input"]) == set(from_config({}).names)
     # the solar activity (65-250 sfu: an order of magnitude in density at 350 km) dominates both bodies

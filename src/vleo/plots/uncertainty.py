@@ -52,9 +52,10 @@ def plot_sobol(sens, path=None, title: str | None = None):
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    bodies = list(dict.fromkeys(f"{r.body} ({r.alpha_t:g}/{r.g:g})" for r in sens.itertuples()))
     inputs = list(dict.fromkeys(sens["input"]))
-    fig = Figure(figsize=(max(6.0, 0.55 * len(bodies) + 2.0), 4.2), dpi=120)
+    first = sens[sens["input"] == inputs[0]] if inputs else sens
+    bodies = [f"{r.body} ({r.alpha_t:g}/{r.g:g})" for r in first.itertuples()]  # one row per design and input
+    fig = Figure(figsize=(min(max(6.0, 0.35 * len(bodies) + 2.0), 24.0), 4.6), dpi=120)
     FigureCanvasAgg(fig)
     ax = fig.add_subplot(1, 1, 1)
     width = 0.8 / max(len(inputs), 1)
@@ -62,14 +63,14 @@ def plot_sobol(sens, path=None, title: str | None = None):
     for j, name in enumerate(inputs):
         sub = sens[sens["input"] == name]
         st, err, s1 = (np.asarray(sub[c], float) for c in ("ST", "ST_conf", "S1"))
-        pos = x[: len(sub)] + (j - (len(inputs) - 1) / 2) * width
+        pos = x + (j - (len(inputs) - 1) / 2) * width
         bars = ax.bar(pos, st, width, yerr=err, capsize=2, label=name)
         ax.plot(pos, s1, "o", ms=3, color=bars.patches[0].get_facecolor() if bars.patches else None,
                 markeredgecolor="k", markeredgewidth=0.4)
     ax.set_xticks(x, bodies, rotation=60, ha="right", fontsize=7)
     ax.set_ylabel("Sobol index of ln lifetime (bar ST, dot S1)")
     ax.set_ylim(0.0, 1.05)
-    ax.legend(fontsize=7, ncol=min(len(inputs), 6))
+    ax.legend(fontsize=7, ncol=min(len(inputs), 6), loc="lower center", bbox_to_anchor=(0.5, 1.0), frameon=False)
     ax.grid(True, axis="y", alpha=0.3)
     if title:
         ax.set_title(title, fontsize=10)

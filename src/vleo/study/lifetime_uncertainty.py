@@ -101,7 +101,7 @@ def _rankings(df, samples) -> None:
         ref = [i for i, r in enumerate(grp.itertuples()) if r.kind == "reference"]
         for j, (i, _) in enumerate(grp.iterrows()):
             df.at[i, "p_longest_at_surface"] = float(share[j].mean())
-            if ref:
+            if ref and j != ref[0]:  # the reference itself: empty
                 p, se = p_outlives(t[j], t[ref[0]])
                 df.at[i, "p_outlives_reference"], df.at[i, "p_outlives_reference_se"] = p, se
 
