@@ -101,6 +101,8 @@ DRY_RUN_STOPS = [
     ("dsmc: {min_particles: 200000, max_particles: 100000}", "dsmc.min_particles (200000) is larger than dsmc.max_particles"),
     ("atmosphere: {msis: {date: notadate}}", "atmosphere.msis.date must be an ISO 8601 date"),
     ("grid: {surfaces: [0.955]}", "grid.surfaces[0] = 0.955 has more than two decimals"),
+    ("lifetime: {uncertainty: {inputs: {f107: {low: 200, high: 100}}}}",
+     "lifetime.uncertainty.inputs.f107: need 60 <= low <= high <= 400 sfu, got low 200.0, high 100.0"),
 ]
 
 

@@ -187,6 +187,15 @@ def check_config(config: dict) -> list[str]:
     errors += _appendage_errors(config.get("appendages"), config.get("dsmc", {}).get("batches", 32),
                                  config.get("body", {}).get("length_m", 0.5))
     errors += _freeform_errors(config.get("freeform"), config.get("body", {}))
+    unc = config.get("lifetime", {}).get("uncertainty", {})
+    if unc.get("enabled", True) and "inputs" in unc:  # what the schema cannot say (f107.low <= high, ...)
+        from vleo.errors import VleoInputError as InputError  # a later local import makes the name local
+        from vleo.uncertainty.inputs import from_config as uncertainty_inputs
+
+        try:
+            uncertainty_inputs(unc["inputs"])
+        except InputError as exc:
+            errors.append(f"lifetime.{exc}")
     cll = config.get("cll", {})
     for key in ("surfaces", "shapes", "tails"):
         if key in cll and len(cll[key]) == 0 and cll.get("enabled", True):
