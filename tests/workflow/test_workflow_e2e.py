@@ -225,6 +225,31 @@ def test_decay_lifetimes_every_body_and_scenario(workdir):
     assert "Spearman" in ranking and ranking.count("|") > 20
 
 
+def test_lifetime_uncertainty_tables_and_cost(workdir):
+    """Issue 40: a distribution per aligned body, anchored to the decay study at the nominal inputs, never inf;
+    Sobol indices for every active input; the step's extra cost within 30 s at the test settings."""
+    from vleo.study.decay_lifetimes import decay_cases
+
+    cfg = _merged_config()
+    cases = decay_cases(study_cases(cfg["grid"], cfg["better_designs"]))
+    df = pd.read_csv(workdir / "results/tables/lifetime_uncertainty.csv")
+    assert set(zip(df["body"], df["alpha_t"].round(2), strict=True)) == {(c.body, round(c.alpha_t, 2)) for c in cases}
+    for name in ("lifetime_uncertainty.csv", "lifetime_uncertainty.md", "sensitivity.csv", "sensitivity.md"):
+        assert "inf" not in (workdir / "results/tables" / name).read_text().lower(), name
+    fin = df[~df["p95_censored"]]
+    assert (fin["p5_d"] < fin["p50_d"]).all() and (fin["p50_d"] < fin["p95_d"]).all()
+    decay = pd.read_csv(workdir / "results/tables/decay_lifetimes.csv")
+    ref = df[(df["body"] == "reference") & (df["alpha_t"] == 0.95)].iloc[0]
+    nominal = decay[(decay["body"] == "reference") & (decay["alpha_t"] == 0.95) & (decay["scenario"] == "moderate")]
+    assert ref["anchor"] * ref["frozen_nominal_d"] == pytest.approx(nominal["lifetime_d"].iloc[0], rel=1e-6)
+    sens = pd.read_csv(workdir / "results/tables/sensitivity.csv")
+    assert (sens.groupby(["body", "alpha_t"])["input"].count() == 6).all()
+    for png in ("lifetime_distributions.png", "sobol_indices.png"):
+        assert (workdir / "results/figures" / png).stat().st_size > 5000
+    bench = pd.read_csv(workdir / "results/benchmarks/lifetime_uncertainty.tsv", sep="\t")
+    assert bench["s"].iloc[0] < 30.0, bench
+
+
 def test_nothing_left_to_do_and_config_change_reruns_only_dependents(workdir, tmp_path):
     dry = subprocess.run(SNAKEMAKE + ["-n", "--configfile", "config/test.yaml"], cwd=workdir,
                          capture_output=True, text=True)
