@@ -34,7 +34,10 @@ def study(tmp_path_factory):
     atm = Atmosphere.paper_350km()
     models = decay_models(rows, atm)
     decay_df = pd.DataFrame([{"body": "reference", "alpha_t": 0.95, "g": 0.95, "scenario": "moderate",
-                              "start_km": 350.0, "lifetime_d": 147.9, "reentered": True, "censored": False}])
+                              "start_km": 350.0, "lifetime_d": 147.9, "reentered": True, "censored": False},
+                             # a censored decay row is only a lower bound: it cannot anchor
+                             {"body": "opt-a-t0-s0.95", "alpha_t": 0.95, "g": 0.95, "scenario": "moderate",
+                              "start_km": 350.0, "lifetime_d": 10957.5, "reentered": False, "censored": True}])
     inputs = from_config({})
     df, sens, samples = uncertainty_study(models, inputs, atm, mass_kg=4.0, start_km=350.0,
                                           start_date="2025-01-01", inclination_deg=0.0, reentry_km=120.0,
@@ -48,7 +51,7 @@ def test_anchor_reproduces_the_decay_at_the_nominal_inputs(study):
     ref, opt = df.iloc[0], df.iloc[1]
     assert ref["anchor"] * ref["frozen_nominal_d"] == pytest.approx(147.9, rel=1e-12)
     assert 0.8 < ref["anchor"] < 1.25  # the frozen atmosphere at the start epoch is close to the decay
-    assert np.isnan(opt["decay_nominal_d"]) and opt["anchor"] == 1.0  # no decay row: the frozen model alone
+    assert np.isnan(opt["decay_nominal_d"]) and opt["anchor"] == 1.0  # censored row: the frozen model alone
     # the median near the nominal; P5 < P50 < P95 with their intervals around them
     assert 0.7 * 147.9 < ref["p50_d"] < 1.3 * 147.9
     for k in ("p5", "p50", "p95"):

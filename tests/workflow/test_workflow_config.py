@@ -103,6 +103,7 @@ DRY_RUN_STOPS = [
     ("grid: {surfaces: [0.955]}", "grid.surfaces[0] = 0.955 has more than two decimals"),
     ("lifetime: {uncertainty: {inputs: {f107: {low: 200, high: 100}}}}",
      "lifetime.uncertainty.inputs.f107: need 60 <= low <= high <= 400 sfu, got low 200.0, high 100.0"),
+    ("lifetime: {decay: {panel: sentman}}", "lifetime.uncertainty needs lifetime.decay.panel: aero"),
 ]
 
 

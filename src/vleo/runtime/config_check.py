@@ -188,6 +188,11 @@ def check_config(config: dict) -> list[str]:
                                  config.get("body", {}).get("length_m", 0.5))
     errors += _freeform_errors(config.get("freeform"), config.get("body", {}))
     unc = config.get("lifetime", {}).get("uncertainty", {})
+    if (unc.get("enabled", True) and config.get("lifetime", {}).get("model", "decay") == "decay"
+            and config.get("lifetime", {}).get("decay", {}).get("panel", "aero") != "aero"):
+        errors.append("lifetime.uncertainty needs lifetime.decay.panel: aero (the accommodation samples use the "
+                      "exact panel model's wall tables), got "
+                      f"{config['lifetime']['decay']['panel']!r}: set it, or lifetime.uncertainty.enabled: false")
     if unc.get("enabled", True) and "inputs" in unc:  # what the schema cannot say (f107.low <= high, ...)
         from vleo.errors import VleoInputError as InputError  # a later local import makes the name local
         from vleo.uncertainty.inputs import from_config as uncertainty_inputs

@@ -34,7 +34,8 @@ decimals); no grid or `better_designs` list empty; `dsmc.min_particles` and `dsm
 `dsmc.max_particles`; every particle count ≥ species × 6 injection faces × `dsmc.batches`;
 `atmosphere.msis.date` an ISO 8601 date, `f107`/`f107a` ≤ 1000 and `ap` ≤ 400; a `freeform.payload` that can
 fit in a convex body of `body.length_m` and `body.volume_m3`, and every free-form design and resolution level
-accepted by `vleo.design.freeform.FreeformSpec`; `lifetime.uncertainty.inputs.f107.low` ≤ `high`
+accepted by `vleo.design.freeform.FreeformSpec`; `lifetime.uncertainty.inputs.f107.low` ≤ `high` and `lifetime.decay.panel: aero` while
+`lifetime.uncertainty` is on
 (these checks exit with code 2). Missing keys take the
 schema's defaults (the values below). Units are SI unless the key says otherwise.
 

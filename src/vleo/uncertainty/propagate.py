@@ -171,6 +171,11 @@ def build_model(model, inputs, atm, alpha_t: float, g: float, start_km: float, s
     vleo.study.decay_lifetimes.decay_models), `inputs` a vleo.uncertainty.inputs.Inputs, `atm` the study free
     stream (where the accommodation factor is taken)."""
     panel = getattr(model, "base", model)
+    if not callable(getattr(panel, "drag_N", None)):
+        from vleo.errors import VleoInputError
+
+        raise VleoInputError(f"the uncertainty propagation needs the exact panel model (lifetime.decay.panel: aero), "
+                             f"got a {type(panel).__name__} drag model")
     lo, hi = inputs.f107_range()
     f_nodes = np.linspace(lo, hi, max(int(n_f107), 2)) if hi > lo else np.array([lo])
     top = start_km + float(inputs.spec["start_km"]["half_width_km"]) + DH_MSIS_KM
