@@ -120,7 +120,7 @@ def uncertainty_markdown(df, inputs) -> str:
 
     conf = float(df["confidence"].iloc[0]) if len(df) else 0.95
     n = int(df["n_samples"].iloc[0]) if len(df) else 0
-    spec = ", ".join(f"{k} {v}" for k, v in inputs.spec.items())
+    spec = "; ".join(f"{k}: " + ", ".join(f"{kk} {vv:g}" for kk, vv in v.items()) for k, v in inputs.spec.items())
     lines = ["# Lifetime under uncertain inputs (P5 / P50 / P95)", "",
              f"{n} scrambled Sobol' samples per body of the inputs ({spec}); each percentile with its "
              f"distribution-free {conf:.0%} order-statistic interval in brackets (conservative for quasi-Monte "
@@ -138,6 +138,7 @@ def uncertainty_markdown(df, inputs) -> str:
     for c in ("censored_fraction", "decay_nominal_d", "anchor", "panel_over_dsmc", "p_outlives_reference",
               "p_longest_at_surface"):
         out[c] = df[c]
+    out = out.astype(object).where(out.notna(), "")  # no value (no decay row, the reference itself): empty
     return "\n".join(lines + _md(out)) + "\n"
 
 
