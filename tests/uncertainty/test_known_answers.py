@@ -96,3 +96,16 @@ def test_censoring_in_the_lifetime_model():
     t, cens = _toy_model(horizon).lifetime_d(v)
     assert 0.3 < cens.mean() < 0.7 and np.all(t[cens] == horizon) and np.all(t[~cens] < horizon)
     assert np.isfinite(t).all()
+
+
+def test_order_statistic_interval_covers_the_true_quantile():
+    """Independent uniforms, n = 200: the stated 95 % interval of P5, P50 and P95 holds the true quantile in
+    at least 93 % of 2000 repetitions (binomial error of the count ~0.5 %), and not in every one (it is not
+    the whole range)."""
+    rng = np.random.default_rng(7)
+    n, reps = 200, 2000
+    x = np.sort(rng.random((reps, n)), axis=1)
+    for q in (0.05, 0.5, 0.95):
+        _, lo, hi = percentile_interval(n, q, 0.95)
+        cover = np.mean((x[:, lo] <= q) & (q <= x[:, hi]))
+        assert 0.93 <= cover < 1.0, (q, cover)
