@@ -343,6 +343,8 @@ def test_dsmc_bad_mesh_files(inputs, tmp_path, capsys):
 @functools.cache
 def _validated_config():
     cfg = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+    # one user body (the shipped example's), so that every per-body key is fuzzed as well
+    cfg["custom_bodies"] = yaml.safe_load((ROOT / "config/examples/cubesat.yaml").read_text())["custom_bodies"]
     validate(cfg, SCHEMA)  # fills every default: every key of the schema is present
     return cfg
 
@@ -373,6 +375,11 @@ EMPTY_ALLOWED = {("grid", "rings"), ("grid", "ring_surfaces"), ("better_designs"
                  ("freeform", "resolution_surfaces")}
 
 
+# keys whose any non-empty text is valid at config level: a label, and a mesh path (which may be a file the
+# workflow makes; its existence and contents are checked at the dry run, tests/geometry/test_user_bodies.py)
+FREE_TEXT = {"label", "mesh"}
+
+
 def _bad_values(rng, value, path):
     if isinstance(value, bool):
         return ["yes please"]
@@ -380,6 +387,8 @@ def _bad_values(rng, value, path):
         vals = [float("nan"), float("inf"), float("-inf"), -1e300, "abc", None]
         return rng.sample(vals, 4)
     if isinstance(value, str):
+        if path[-1] in FREE_TEXT:
+            return [""]
         return ["notadate" if path[-1] == "date" else "zzz-not-a-choice", ""]
     if isinstance(value, list):
         if path[-1] == "field":

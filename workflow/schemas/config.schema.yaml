@@ -502,8 +502,8 @@ properties:
         mesh: {type: string, minLength: 1}
         units: {type: string, enum: [auto, m, mm, cm, in], default: auto}
         axis: {type: string, enum: ["+x", "-x", "+y", "-y", "+z", "-z"], default: "+x"}
-        rotate_deg: {type: array, items: {type: number}, minItems: 3, maxItems: 3, default: [0, 0, 0]}
-        mass_kg: {type: number}
+        rotate_deg: {type: array, items: {type: number, minimum: -360, maximum: 360}, minItems: 3, maxItems: 3, default: [0, 0, 0]}
+        mass_kg: {type: number, exclusiveMinimum: 0, maximum: 1.0e+6}
         cg:
           oneOf:
             - {const: centroid}
@@ -515,9 +515,9 @@ properties:
         l_ref_m:
           oneOf: [{const: auto}, {$ref: "#/$defs/positive"}]
           default: auto
-        label: {type: string}
+        label: {type: string, minLength: 1, maxLength: 80}
         surfaces: {type: array, items: {$ref: "#/$defs/unit_interval"}}
-        aoa_deg: {type: array, items: {type: number, minimum: 0, maximum: 90}}
+        aoa_deg: {type: array, minItems: 1, items: {type: number, minimum: 0, maximum: 90}}
         repair: {type: boolean, default: true}
   aero:
     type: object
