@@ -372,7 +372,7 @@ def _leaves(node, path=()):
 EMPTY_ALLOWED = {("grid", "rings"), ("grid", "ring_surfaces"), ("better_designs", "objectives"),
                  ("stability", "dsmc_bodies"), ("appendages", "fly"), ("dsmc", "variance_reduction"),
                  ("appendages", "variance_reduction"),
-                 ("freeform", "resolution_surfaces")}
+                 ("freeform", "resolution_surfaces"), ("custom_bodies", "cubesat-3u", "aoa_deg")}
 
 
 # keys whose any non-empty text is valid at config level: a label, and a mesh path (which may be a file the

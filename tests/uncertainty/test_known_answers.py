@@ -63,6 +63,18 @@ def test_linear_model_analytic_indices():
         assert abs(ind[name]["ST"] - exact) <= ind[name]["ST_conf"], (name, ind[name], exact)
 
 
+@pytest.mark.parametrize("seed", [0, 7])
+def test_same_seed_same_intervals(seed):
+    """The bootstrap intervals follow the seed, 0 included (SALib leaves a zero seed unseeded)."""
+    names = ["x1", "x2"]
+    u = saltelli_points(names, 256, seed=3)
+    y = u[:, 0] + 2.0 * u[:, 1] ** 2
+    first, second = (sobol_indices(names, y, n_resamples=50, seed=seed) for _ in range(2))
+    assert first == second
+    other = sobol_indices(names, y, n_resamples=50, seed=seed + 1)
+    assert [r["S1_conf"] for r in other] != [r["S1_conf"] for r in first]  # the seed is used
+
+
 def test_p_outlives_matches_its_closed_form():
     """A's lifetime lognormal about 100 d (density scale), B's fixed at 110 d: P(A > B) = Phi(-ln 1.1 / 0.15)."""
     inputs = from_config(ONLY_DENSITY)

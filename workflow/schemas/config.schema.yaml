@@ -517,7 +517,7 @@ properties:
           default: auto
         label: {type: string, minLength: 1, maxLength: 80}
         surfaces: {type: array, items: {$ref: "#/$defs/unit_interval"}}
-        aoa_deg: {type: array, minItems: 1, items: {type: number, minimum: 0, maximum: 90}}
+        aoa_deg: {type: array, items: {type: number, minimum: 0, maximum: 90}}
         repair: {type: boolean, default: true}
   aero:
     type: object
@@ -541,9 +541,9 @@ properties:
     properties:
       cg:
         oneOf:
-          - type: number
+          - {type: number, minimum: -100, maximum: 100}
           - type: array
-            items: {type: number}
+            items: {type: number, minimum: -1.0e+7, maximum: 1.0e+7}
             minItems: 3
             maxItems: 3
         default: 0.0

@@ -19,6 +19,6 @@ def sobol_indices(names, y, n_resamples: int = 200, confidence: float = 0.95, se
     if np.ptp(y) == 0.0:
         return [{"input": n, "S1": np.nan, "S1_conf": np.nan, "ST": np.nan, "ST_conf": np.nan} for n in names]
     res = sobol_analyze.analyze(problem(names), y, calc_second_order=False, num_resamples=int(n_resamples),
-                                conf_level=float(confidence), seed=int(seed))
+                                conf_level=float(confidence), seed=int(seed) + 1)  # SALib seeds only a non-zero seed
     return [{"input": n, "S1": float(res["S1"][i]), "S1_conf": float(res["S1_conf"][i]),
              "ST": float(res["ST"][i]), "ST_conf": float(res["ST_conf"][i])} for i, n in enumerate(names)]
