@@ -1,4 +1,5 @@
-"""Panel loads of a closed triangle mesh in a free-molecular free stream: `panel_loads(...) -> AeroLoads`."""
+"""Panel loads of a triangle mesh in a free-molecular free stream: `panel_loads(...) -> AeroLoads`. Closed shells
+as they are; an open sheet (vleo.geometry.intake) is two-sided: each of its triangles is two panels, one per side."""
 
 from __future__ import annotations
 
@@ -27,7 +28,7 @@ CP_MIN_TRANSVERSE = 1e-9  # |F_transverse| / |F| below this: no line of action a
 
 @dataclass
 class AeroMesh:
-    """A closed mesh with what every attitude reuses: panel geometry, convexity, default references and
+    """A body's panels (closed shells, and both sides of every open sheet) with what every attitude reuses: panel geometry, convexity, default references and
     the ray intersector (built on first use)."""
 
     mesh: trimesh.Trimesh
@@ -61,15 +62,16 @@ class AeroMesh:
     def from_mesh(cls, mesh) -> AeroMesh:
         from vleo.geometry.convexity import is_convex
         from vleo.geometry.flow_facts import projected_area
-        from vleo.geometry.mesh_checks import check_closed
+        from vleo.geometry.intake import accept_body, body_center_mass, doubled_sheets
         from vleo.geometry.mesh_io import as_trimesh
 
         if isinstance(mesh, AeroMesh):
             return mesh
-        tm = check_closed(as_trimesh(mesh))
+        body = accept_body(as_trimesh(mesh))
+        tm = doubled_sheets(body)  # a two-sided sheet: one panel per side, each seeing the flow on its side
         return cls(tm, np.ascontiguousarray(tm.triangles_center), np.ascontiguousarray(tm.face_normals),
-                   np.ascontiguousarray(tm.area_faces), is_convex(tm),
-                   np.asarray(tm.center_mass, float), projected_area(tm, [1.0, 0.0, 0.0]),
+                   np.ascontiguousarray(tm.area_faces), is_convex(body),
+                   body_center_mass(body), projected_area(body, [1.0, 0.0, 0.0]),
                    float(np.ptp(tm.vertices[:, 0])))
 
     @property

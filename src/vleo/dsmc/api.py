@@ -55,7 +55,7 @@ from vleo.dsmc.trace import (
 from vleo.errors import VleoInputError
 from vleo.geometry.convexity import is_convex
 from vleo.geometry.flow_facts import body_length, projected_area
-from vleo.geometry.mesh_checks import check_closed
+from vleo.geometry.intake import accept_body, body_center_mass, two_sided_flags
 from vleo.geometry.mesh_io import as_dsmc_mesh
 from vleo.physics.atmosphere import Atmosphere
 from vleo.physics.constants import K_B
@@ -251,8 +251,9 @@ def _progress(done: int, total: int, t0: float) -> None:
 
 def _validate(mesh, atm, surface, n_particles, seed, aoa_deg, sideslip_deg, threads, batches, max_reflections,
               profile_bins, inject_faces):
-    """The checked closed mesh (trimesh.Trimesh or ClosedMesh); VleoInputError naming the first bad input."""
-    tm = check_closed(as_dsmc_mesh(mesh))
+    """The checked mesh (trimesh.Trimesh or ClosedMesh; other than one closed shell: cleaned by
+    vleo.geometry.intake); VleoInputError naming the first bad input."""
+    tm = accept_body(as_dsmc_mesh(mesh))
     if not isinstance(atm, Atmosphere) or not any(type(surface) is law.surface_type for law in WALL_LAWS.values()):
         raise VleoInputError(f"atm must be a vleo Atmosphere and surface the parameters of a wall law of vleo.walls "
                              f"({', '.join(law.surface_type.__name__ for law in WALL_LAWS.values())})")
@@ -615,9 +616,10 @@ def run_dsmc(mesh, atm: Atmosphere, surface, n_particles: int, seed: int = 0, at
     box, flux, inj, gas, wall = _plan_injection(tm, atm, surface, atm.velocity_m_s * u, field, inject_faces,
                                                 n_per_batch, batches, n_particles)
     if bvh is None:
-        bvh = build_bvh(tm.vertices, tm.faces)
+        flags = two_sided_flags(tm)
+        bvh = build_bvh(tm.vertices, tm.faces, two_sided=flags if flags.any() else None)
     if moment_point is None:
-        moment_point = tm.center_mass if tm.is_volume else tm.centroid
+        moment_point = body_center_mass(tm)
     moment_point = np.asarray(moment_point, float)
     mesh_convex = is_convex(tm)
     convex = bool(convex_shortcut) and mesh_convex

@@ -150,8 +150,11 @@ class Bvh:
     wide_rows: np.ndarray = None
     wide_codes: np.ndarray = None
     wide_levels: int = 0
+    two_sided: np.ndarray = None  # int8 per triangle in BVH order: 1 for a two-sided sheet's (None: all 0)
 
     def __post_init__(self):
+        if self.two_sided is None:
+            self.two_sided = np.zeros(len(self.tri_index), np.int8)
         if self.wide_rows is None:
             self.wide_rows, self.wide_codes, self.wide_levels = pack_wide_rows(self.nodes, self.first, self.count)
 
@@ -169,7 +172,8 @@ class Bvh:
 
     def arrays(self) -> BvhArrays:
         """The tree as the tracing kernel's record."""
-        return BvhArrays(self.wide_rows, self.wide_codes, self.tris, self.normal, self.tri_index, self.stack_size)
+        return BvhArrays(self.wide_rows, self.wide_codes, self.tris, self.normal, self.tri_index, self.stack_size,
+                         self.two_sided)
 
 
 @njit(cache=True)
@@ -315,9 +319,10 @@ def _doubled(a):
 
 
 def build_bvh(vertices, faces, leaf_size: int = LEAF_SIZE, max_leaf: int = MAX_LEAF,
-              traversal_cost: float = TRAVERSAL_COST) -> Bvh:
+              traversal_cost: float = TRAVERSAL_COST, two_sided=None) -> Bvh:
     """SAH BVH over triangles `faces` (int, (T, 3)) of `vertices` ((V, 3), metres): nodes of more than
-    `leaf_size` triangles split where the binned SAH says it pays, nodes of more than `max_leaf` always."""
+    `leaf_size` triangles split where the binned SAH says it pays, nodes of more than `max_leaf` always.
+    `two_sided`: per face (mesh order) 1 for a two-sided sheet's triangle (vleo.geometry.intake.two_sided_flags)."""
     vertices = np.ascontiguousarray(vertices, dtype=np.float64)
     faces = np.ascontiguousarray(faces, dtype=np.int64)
     tri = vertices[faces]
@@ -329,7 +334,9 @@ def build_bvh(vertices, faces, leaf_size: int = LEAF_SIZE, max_leaf: int = MAX_L
     norm = np.linalg.norm(cross, axis=1)
     normal = cross / np.where(norm > 0, norm, 1.0)[:, None]
     c = np.ascontiguousarray
-    return Bvh(first, count, c(normal), order, c(np.hstack([bmin, bmax])), c(tri.reshape(-1, 9)), int(levels))
+    flags = np.zeros(len(order), np.int8) if two_sided is None else np.asarray(two_sided, np.int8)[order]
+    return Bvh(first, count, c(normal), order, c(np.hstack([bmin, bmax])), c(tri.reshape(-1, 9)), int(levels),
+               two_sided=c(flags))
 
 
 @njit(cache=True, inline="always")

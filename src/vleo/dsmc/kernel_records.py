@@ -38,8 +38,10 @@ Wall = namedtuple("Wall", ["model", "params", "thermal_speeds"])
 
 # BVH in flat arrays (see bvh.Bvh): the traversal's 4-wide rows (four children's boxes as float32 planes, then
 # their codes: `bvh.pack_wide_rows`) and the same memory as int64, packed triangles, outward normals, the mesh
-# face number of each triangle (closest-hit ties), and the traversal stack size the tree needs
-BvhArrays = namedtuple("BvhArrays", ["nodes", "links", "tris", "normal", "order", "stack_size"])
+# face number of each triangle (closest-hit ties), the traversal stack size the tree needs, and per triangle (BVH
+# order) an int8 flag: 1 for a two-sided sheet's triangle (hit from behind it reflects on that side), 0 for a closed
+# shell's (hit from behind is a leak)
+BvhArrays = namedtuple("BvhArrays", ["nodes", "links", "tris", "normal", "order", "stack_size", "two_sided"])
 
 # the first flights of one kernel call (trace.first_flights): per particle q = (b - b0) * (p1 - p0) + (i - p0) of
 # the call its position and velocity (q, 6), its random stream after the injection, its first hit (t, triangle)

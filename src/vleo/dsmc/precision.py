@@ -9,7 +9,7 @@ import math
 from vleo.dsmc.api import DsmcResult, run_dsmc
 from vleo.dsmc.bvh import build_bvh
 from vleo.errors import VleoInputError
-from vleo.geometry.mesh_checks import check_closed
+from vleo.geometry.intake import accept_body, two_sided_flags
 from vleo.geometry.mesh_io import as_dsmc_mesh
 
 MAX_REFINEMENTS = 2  # re-budgets after the final run, when it misses the target (see below)
@@ -31,8 +31,9 @@ def run_dsmc_to_precision(mesh, atm, surface, target_rel: float, n_pilot: int, n
     """Pilot run, then the run with the particle count that reaches `target_rel` on C_d (relative
     standard error). Returns the final result and a record of the budget decision."""
     if kwargs.get("bvh") is None:  # one mesh check and one tree for the pilot and every run after it
-        mesh = check_closed(as_dsmc_mesh(mesh))
-        kwargs["bvh"] = build_bvh(mesh.vertices, mesh.faces)
+        mesh = accept_body(as_dsmc_mesh(mesh))
+        flags = two_sided_flags(mesh)
+        kwargs["bvh"] = build_bvh(mesh.vertices, mesh.faces, two_sided=flags if flags.any() else None)
     pilot = run_dsmc(mesh, atm, surface, n_pilot, **kwargs)
     rel = pilot.cd_stderr / abs(pilot.cd) if pilot.cd else float("inf")
     n = particles_for_target(rel, pilot.n_particles, target_rel, n_min, n_max)

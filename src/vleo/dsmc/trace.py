@@ -505,10 +505,12 @@ def trace_slot(s, b0, b1, p0, p1, chunk, work, inj, gas, wall, bvh, tallies, fie
                         field_segment(px, py, pz, dx, dy, dz, t, wgt / speed, vx, vy, vz, fld, field)
                     nx, ny, nz = bvh.normal[tri, 0], bvh.normal[tri, 1], bvh.normal[tri, 2]
                     if dx * nx + dy * ny + dz * nz >= 0.0:
-                        n_leak += 1  # reached a triangle from behind: inside the body
-                        if hits == 0:
-                            cnt1[1] += 1
-                        break
+                        if bvh.two_sided[tri] == 0:
+                            n_leak += 1  # reached a closed shell's triangle from behind: inside the body
+                            if hits == 0:
+                                cnt1[1] += 1
+                            break
+                        nx, ny, nz = -nx, -ny, -nz  # a two-sided sheet reflects on the side the molecule comes from
                     hx, hy, hz = px + t * dx, py + t * dy, pz + t * dz
                     rx, ry, rz, state = reemit(wall.model, wall.params, vx, vy, vz, nx, ny, nz, cw, state)
                     r2s = rx * rx + ry * ry + rz * rz

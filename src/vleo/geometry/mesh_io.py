@@ -14,14 +14,16 @@ import numpy as np
 from vleo.errors import VleoInputError
 from vleo.geometry.closed_mesh import ClosedMesh, binary_stl_corners
 from vleo.geometry.convexity import recorded_convexity, with_recorded_convexity
-from vleo.geometry.mesh_checks import check_closed, check_finite_size
+from vleo.geometry.intake import accept_body
+from vleo.geometry.mesh_checks import check_finite_size
 
 if TYPE_CHECKING:  # trimesh is imported where a function needs it: the DSMC's own path does without
     import trimesh
 
 
 def load_mesh(path) -> trimesh.Trimesh:
-    """Read a mesh file (STL, OBJ, PLY, ...) in metres and check that it is closed."""
+    """Read a mesh file (STL, OBJ, PLY, ...) in metres: a closed outward shell as it is, anything else (open sheets,
+    several shells, duplicates, any winding) through vleo.geometry.intake (`accept_body`)."""
     import trimesh
 
     path = Path(path)
@@ -38,12 +40,13 @@ def load_mesh(path) -> trimesh.Trimesh:
                              "(or an empty one)")
     check_finite_size(mesh, repr(str(path)))  # before merging vertices: NaNs and unit errors named as such
     mesh.process(validate=False)  # what load_mesh(process=True) does
-    return with_recorded_convexity(check_closed(mesh, repr(str(path))), path)
+    return with_recorded_convexity(accept_body(mesh, repr(str(path))), path)
 
 
 def read_dsmc_mesh(path):
     """The DSMC's mesh of `path`: a ClosedMesh for a binary STL (no trimesh import), else what `load_mesh`
-    returns; closed and checked either way (VleoInputError otherwise)."""
+    returns; checked either way (VleoInputError otherwise), a mesh other than one closed shell cleaned by
+    vleo.geometry.intake."""
     path = Path(path)
     data = path.read_bytes() if path.suffix.lower() == ".stl" and path.is_file() else b""
     soup = binary_stl_corners(data)
@@ -52,8 +55,9 @@ def read_dsmc_mesh(path):
     name = repr(str(path))
     raw = ClosedMesh(soup, np.arange(len(soup), dtype=np.int64).reshape((-1, 3)))
     check_finite_size(raw, name)  # before merging, as load_mesh: NaNs and unit errors named as such
-    mesh = check_closed(ClosedMesh.from_corners(soup), name)
-    mesh.hull_convex = recorded_convexity(path, data)
+    mesh = accept_body(ClosedMesh.from_corners(soup), name)
+    if isinstance(mesh, ClosedMesh):
+        mesh.hull_convex = recorded_convexity(path, data)
     return mesh
 
 

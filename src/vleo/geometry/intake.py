@@ -1,0 +1,252 @@
+"""Meshes as CAD and visualisation tools export them: a triangle soup taken apart into shells, cleaned and
+classified, for the DSMC and the panel model (docs/user_bodies.md, *What is accepted*).
+
+`intake(mesh, name)` is the route of every mesh that `vleo.geometry.mesh_checks.check_closed` refuses for its
+topology (open edges, several shells, edges of more than two triangles, duplicate or degenerate triangles,
+inconsistent or inward winding, no volume). A mesh that passes check_closed never comes here, so every body the
+study made before keeps its exact arrays and numbers. The steps:
+
+1. vertices closer than MERGE_REL times the bounding-box diagonal are one (a tolerance relative to the body's size:
+   a file in millimetres is cleaned as the same file in metres);
+2. degenerate triangles (two corners merged, or area <= DEGENERATE_REL_AREA times the squared diagonal) and
+   duplicate triangles (the same three vertices, in either winding) are dropped and counted;
+3. shells: triangles joined across edges shared by exactly two triangles (a non-manifold edge, such as two tubes
+   touching along a line, separates the shells that meet there);
+4. a shell whose every edge is shared by two of its own triangles, whose winding can be made consistent, and
+   that encloses volume, is closed: it is turned outward (trimesh.repair.fix_normals on that shell alone: whatever
+   the input winding) and bounds a solid; any other shell is an open sheet, a two-sided wall;
+5. volume and centre of mass come from the closed shells only: their union through manifold3d where their
+   bounding boxes overlap, else (or where the union fails, stated in the report) their sum.
+
+The cleaned mesh is a trimesh.Trimesh in the input's triangle order (less the dropped ones) carrying its report
+(`intake_report`) and its per-triangle two-sided flags (`two_sided_flags`: 1 for a sheet's triangle)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from vleo.errors import VleoInputError
+from vleo.geometry.mesh_checks import DEGENERATE_REL_AREA, ZERO_VOLUME_REL, check_finite_size
+
+MERGE_REL = 1e-7  # vertices closer than this fraction of the bounding-box diagonal are one vertex
+_REPORT_KEY = "vleo_intake"
+_FLAGS_KEY = "vleo_two_sided"
+
+
+def intake_report(mesh) -> dict | None:
+    """The report of a mesh made by `intake`, else None."""
+    meta = getattr(mesh, "metadata", None)
+    return meta.get(_REPORT_KEY) if isinstance(meta, dict) else None
+
+
+def two_sided_flags(mesh) -> np.ndarray:
+    """Per triangle (mesh face order) int8: 1 where the triangle belongs to an open sheet (a two-sided wall), else 0."""
+    meta = getattr(mesh, "metadata", None)
+    flags = meta.get(_FLAGS_KEY) if isinstance(meta, dict) else None
+    if flags is None or len(flags) != len(mesh.faces):
+        return np.zeros(len(mesh.faces), np.int8)
+    return np.asarray(flags, np.int8)
+
+
+def is_single_solid(mesh) -> bool:
+    """True unless the mesh came through `intake` as more (or other) than one closed shell: one closed manifold,
+    what manifold3d and the convex test take as they are."""
+    report = intake_report(mesh)
+    return report is None or (report["closed_shells"] == 1 and report["open_shells"] == 0
+                              and report["non_manifold_edges"] == 0)
+
+
+def body_center_mass(mesh) -> np.ndarray:
+    """The body's centre of mass (uniform density over its closed shells; the area centroid of a body of sheets
+    only), m."""
+    report = intake_report(mesh)
+    if report is not None:
+        return np.asarray(report["center_mass_m"], float)
+    return np.asarray(mesh.center_mass if mesh.is_volume else mesh.centroid, float)
+
+
+def _merge(corners: np.ndarray, tol: float) -> tuple[np.ndarray, np.ndarray]:
+    """(vertices, faces) of a soup's corners (3n, 3): corners within `tol` of each other (chains included) are one
+    vertex, with its first corner's coordinates, numbered in order of first occurrence."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+    from scipy.spatial import cKDTree
+
+    n = len(corners)
+    pairs = cKDTree(corners).query_pairs(tol, output_type="ndarray") if tol > 0 else np.zeros((0, 2), int)
+    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
+    _, label = connected_components(graph, directed=False)
+    _, first = np.unique(label, return_index=True)  # first corner of each label (labels are 0..k-1)
+    order = np.argsort(first)
+    rank = np.empty_like(order)
+    rank[order] = np.arange(len(order))
+    return corners[first[order]], rank[label].reshape((-1, 3))
+
+
+def _edge_table(faces: np.ndarray):
+    """Per directed face edge (3F): its unique-edge id, and per unique edge the number of triangles on it."""
+    edges = np.sort(faces[:, [0, 1, 1, 2, 2, 0]].reshape((-1, 2)), axis=1)
+    _, inverse, counts = np.unique(edges, axis=0, return_inverse=True, return_counts=True)
+    return inverse.reshape(-1), counts
+
+
+def _shells(faces: np.ndarray, edge_id: np.ndarray, counts: np.ndarray) -> np.ndarray:
+    """Shell label per triangle: triangles joined across edges of exactly two triangles."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    n = len(faces)
+    face_of = np.repeat(np.arange(n), 3)
+    manifold = counts[edge_id] == 2
+    eid, fid = edge_id[manifold], face_of[manifold]
+    by = np.argsort(eid, kind="stable")
+    a, b = fid[by][0::2], fid[by][1::2]  # each manifold edge's two triangles
+    graph = coo_matrix((np.ones(len(a)), (a, b)), shape=(n, n))
+    return connected_components(graph, directed=False)[1]
+
+
+def _union(shells: list, boxes: list) -> tuple[float, np.ndarray, str]:
+    """Volume, centre of mass and the method of the solid the closed shells bound."""
+    vols = np.array([s.volume for s in shells])
+    cms = np.array([s.center_mass for s in shells])
+    total = (float(vols.sum()), (vols[:, None] * cms).sum(axis=0) / vols.sum())
+    if len(shells) == 1:
+        return total[0], total[1], "one closed shell"
+    overlap = any(np.all(boxes[i][0] <= boxes[j][1]) and np.all(boxes[j][0] <= boxes[i][1])
+                  for i in range(len(boxes)) for j in range(i + 1, len(boxes)))
+    if not overlap:
+        return total[0], total[1], f"sum of {len(shells)} disjoint closed shells"
+    try:
+        import manifold3d
+        import trimesh
+
+        parts = [manifold3d.Manifold(manifold3d.Mesh(vert_properties=np.asarray(s.vertices, np.float32),
+                                                     tri_verts=np.asarray(s.faces, np.uint32))) for s in shells]
+        bad = [p.status() for p in parts if p.status() != manifold3d.Error.NoError]
+        if bad:
+            raise ValueError(str(bad[0]))
+        u = manifold3d.Manifold.batch_boolean(parts, manifold3d.OpType.Add)
+        out = u.to_mesh()
+        um = trimesh.Trimesh(np.asarray(out.vert_properties[:, :3], float), np.asarray(out.tri_verts, np.int64),
+                             process=False)
+        return float(u.volume()), np.asarray(um.center_mass, float), \
+            f"union of {len(shells)} overlapping closed shells (manifold3d)"
+    except Exception as exc:  # manifold3d refuses some inputs (self-intersecting shells): say so, keep the sum
+        return total[0], total[1], (f"sum of {len(shells)} closed shells whose bounding boxes overlap: the union "
+                                    f"failed ({exc}), overlaps are counted twice")
+
+
+def intake(mesh, name: str = "mesh"):
+    """The cleaned, classified mesh of `mesh` (anything with vertices and faces): a trimesh.Trimesh with its report
+    (intake_report) and two-sided flags (two_sided_flags). VleoInputError when nothing with area is left."""
+    import trimesh
+
+    check_finite_size(mesh, name)
+    corners = np.asarray(mesh.vertices, float)[np.asarray(mesh.faces, np.int64)].reshape((-1, 3))
+    lo, hi = corners.min(axis=0), corners.max(axis=0)
+    diag = float(np.linalg.norm(hi - lo))
+    tol = MERGE_REL * diag
+    vertices, faces = _merge(corners, tol)
+    n_read = len(faces)
+
+    tri = vertices[faces]
+    area = np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1) / 2.0
+    repeated = (faces[:, 0] == faces[:, 1]) | (faces[:, 1] == faces[:, 2]) | (faces[:, 0] == faces[:, 2])
+    degenerate = repeated | ~(area > DEGENERATE_REL_AREA * diag**2)
+    keep = ~degenerate
+    _, first = np.unique(np.sort(faces, axis=1), axis=0, return_index=True)
+    duplicate = np.ones(n_read, bool)
+    duplicate[first] = False
+    duplicate &= keep
+    keep &= ~duplicate
+    faces = faces[keep]
+    if len(faces) == 0:
+        raise VleoInputError(f"{name}: all its {n_read} triangles are degenerate (zero area) or duplicates")
+
+    edge_id, counts = _edge_table(faces)
+    label = _shells(faces, edge_id, counts)
+    two_sided = np.zeros(len(faces), np.int8)
+    closed, boxes, inverted, flipped = [], [], 0, 0
+    n_shells = int(label.max()) + 1
+    box_volume = float(np.prod(hi - lo))
+    for s in range(n_shells):
+        idx = np.flatnonzero(label == s)
+        sub_faces = faces[idx]
+        own = np.unique(np.sort(sub_faces[:, [0, 1, 1, 2, 2, 0]].reshape((-1, 2)), axis=1), axis=0,
+                        return_counts=True)[1]
+        shell = trimesh.Trimesh(vertices, sub_faces, process=False)
+        is_closed = bool((own == 2).all())
+        if is_closed:
+            before = shell.faces.copy()
+            trimesh.repair.fix_normals(shell, multibody=False)
+            is_closed = shell.is_winding_consistent and shell.volume > ZERO_VOLUME_REL * box_volume
+        if not is_closed:
+            two_sided[idx] = 1
+            continue
+        changed = ~(np.sort(before, axis=1) == np.sort(shell.faces, axis=1)).all(axis=1)  # not expected
+        if changed.any():  # pragma: no cover (fix_normals only reorders corners)
+            raise VleoInputError(f"{name}: internal error: winding repair changed triangles")
+        same = np.array([np.array_equal(np.roll(b, -int(np.flatnonzero(b == a[0])[0])), a)
+                         for a, b in zip(shell.faces, before)])
+        flipped += int((~same).sum())
+        inverted += int((~same).all())
+        faces[idx] = shell.faces
+        closed.append(shell)
+        boxes.append(shell.bounds)
+
+    out = trimesh.Trimesh(vertices, faces, process=False)
+    out.remove_unreferenced_vertices()
+    sheet_area = float(out.area_faces[two_sided == 1].sum())
+    edge_id, counts = _edge_table(np.asarray(out.faces))
+    if closed:
+        volume, cm, method = _union(closed, boxes)
+    else:
+        volume, cm, method = 0.0, np.asarray(out.centroid, float), "no closed shell: no volume"
+        if sheet_area > 0:
+            w = out.area_faces * (two_sided == 1)
+            cm = (out.triangles_center * w[:, None]).sum(axis=0) / w.sum()
+    report = {
+        "triangles_read": int(len(mesh.faces)), "triangles": int(len(out.faces)),
+        "merge_tolerance_m": tol, "vertices": int(len(out.vertices)),
+        "degenerate_removed": int(degenerate.sum()), "duplicates_removed": int(duplicate.sum()),
+        "shells": n_shells, "closed_shells": len(closed), "open_shells": n_shells - len(closed),
+        "open_edges": int((counts == 1).sum()), "non_manifold_edges": int((counts > 2).sum()),
+        "triangles_flipped": flipped, "shells_turned_outward": inverted,
+        "two_sided_triangles": int(two_sided.sum()), "sheet_area_m2": sheet_area,
+        "closed_area_m2": float(out.area_faces[two_sided == 0].sum()),
+        "wetted_area_m2": float(out.area_faces[two_sided == 0].sum() + 2.0 * sheet_area),
+        "volume_m3": float(volume), "volume_method": method, "center_mass_m": [float(c) for c in cm],
+    }
+    out.metadata[_REPORT_KEY] = report
+    out.metadata[_FLAGS_KEY] = two_sided
+    return out
+
+
+def doubled_sheets(mesh):
+    """The panel model's mesh: a sheet's every triangle beside its reversed twin (one panel per side, each facing
+    the flow on its side), closed shells as they are. Returns mesh as given when it has no sheet."""
+    import trimesh
+
+    flags = two_sided_flags(mesh) == 1
+    if not flags.any():
+        return mesh
+    faces = np.asarray(mesh.faces)
+    out = trimesh.Trimesh(np.asarray(mesh.vertices), np.vstack([faces, faces[flags][:, ::-1]]), process=False)
+    out.metadata.update(mesh.metadata)
+    out.metadata[_FLAGS_KEY] = np.r_[two_sided_flags(mesh), np.ones(int(flags.sum()), np.int8)]
+    return out
+
+
+def accept_body(mesh, name: str = "mesh"):
+    """The mesh every command flies: `mesh` itself when it is one closed outward shell
+    (vleo.geometry.mesh_checks.check_closed: bit for bit what it was), else its `intake`. Refuses (VleoInputError)
+    what no cleaning makes a body: no triangles, non-finite vertices, a size that must be a unit error."""
+    from vleo.geometry.mesh_checks import check_closed
+
+    if intake_report(mesh) is not None:
+        return mesh
+    try:
+        return check_closed(mesh, name)
+    except VleoInputError:
+        check_finite_size(mesh, name)  # these refusals stand; a topology one sends the mesh to intake
+    return intake(mesh, name)
