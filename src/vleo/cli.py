@@ -43,6 +43,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv=None) -> int:
     parser = build_parser()
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv[:2] == ["mesh", "check"]:  # `vleo mesh check MESH`: the command mesh-check (vleo.commands.meshcheck)
+        argv = ["mesh-check"] + argv[2:]
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):
         parser.print_help()

@@ -64,6 +64,7 @@ BASE = {
     "stability": ["MESH", "--alpha-t", ".95", "--g", ".95", "--out", "OUT/s.json"],
     "decay": ["--mass", "5", "--body", "MESH", "--out", "OUT/l.csv"],
     "freeform": ["--alpha-t", ".95", "--g", ".95", "--out", "OUT/f.json"],
+    "mesh-check": ["MESH", "--json", "OUT/c.json"],
 }
 
 
