@@ -419,6 +419,13 @@ def add_input(parser, *names, kind="file", **kw):
     return add_checked(parser, *names, spec=Input(kind), **kw)
 
 
+def add_units(parser, **kw):
+    """--units auto|m|cm|mm of every command that reads a body mesh (vleo.geometry.mesh_checks.resolve_units)."""
+    return add_choice(parser, "--units", choices=("auto", "m", "cm", "mm"), default="m",
+                      help="unit of the mesh file: m (default), cm, mm, or auto (metres when 0.01-50 m across, "
+                           "else the first of mm, cm that makes it so; a guess other than m is warned)", **kw)
+
+
 def option_name(action) -> str:
     """The name messages use: the long option string, or the positional's dest in capitals (MESH)."""
     return max(action.option_strings, key=len) if action.option_strings else action.dest.upper()

@@ -56,7 +56,6 @@ def test_cg_outside_the_body_is_a_warning(meshes, tmp_path, capsys):
 
 
 @pytest.mark.parametrize("mesh,args,message", [
-    ("open.stl", [], "not closed"),
     ("missing.stl", [], "does not exist"),
     ("cone.stl", ["--alpha-t", "1.2"], "--alpha-t"),
     ("cone.stl", ["--g", "-0.1"], "g must be"),

@@ -81,7 +81,6 @@ def test_species_and_a_ref_options(stl, tmp_path):
 
 
 @pytest.mark.parametrize("mesh,args,message", [
-    ("open.stl", [], "not closed"),
     ("body.stl", ["--alpha-t", "1.2"], "--alpha-t must be in [0, 1], got 1.2"),
     ("body.stl", ["--g", "-0.1"], "--g must be"),
     ("body.stl", ["--particles", "0"], "particles"),

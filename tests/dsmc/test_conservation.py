@@ -63,13 +63,15 @@ def test_reflection_cap_is_reported():
     assert res.lost_particles == 0
 
 
-def test_open_mesh_rejected():
+def test_open_mesh_flies_as_a_two_sided_sheet():
+    """check_closed refuses an open box; the DSMC takes it as a two-sided sheet (vleo.geometry.intake): molecules
+    entering through the hole hit the walls from inside and reflect there, none counts as a leak."""
     box = trimesh.creation.box([1, 1, 1])
     box.update_faces(np.arange(len(box.faces) - 1))
     with pytest.raises(VleoInputError, match="not closed"):
         check_closed(box)
-    with pytest.raises(VleoInputError, match="not closed"):
-        run_dsmc(box, ATM, Surface(1, 1), 1000, threads=1)
+    res = run_dsmc(box, ATM, Surface(1, 1), 4000, threads=1)
+    assert res.leaked_particles == 0 and res.hits["multiple_reflection_fraction"] > 0
 
 
 def test_inside_out_mesh_rejected():

@@ -16,6 +16,7 @@ from vleo.errors import VleoInputError
 from vleo.geometry.bodies import MeshResolution, body_from_profile, reference_cylinder
 from vleo.geometry.closed_mesh import ClosedMesh, merge_vertices
 from vleo.geometry.convexity import CONVEX_TOL, is_convex
+from vleo.geometry.intake import intake_report
 from vleo.geometry.mesh_io import load_mesh, read_dsmc_mesh
 
 ARRAYS = ("vertices", "faces", "face_normals", "area_faces", "triangles_center", "bounds", "centroid",
@@ -124,10 +125,14 @@ def test_bad_files_fail_with_the_same_message(stls, tmp_path):
     ref = trimesh.load_mesh(stls["reference"])
     open_mesh = tmp_path / "open.stl"
     open_mesh.write_bytes(trimesh.exchange.stl.export_stl(trimesh.Trimesh(ref.vertices, ref.faces[1:])))
-    assert "not closed" in _same_error(open_mesh)
     flipped = tmp_path / "inside-out.stl"
     flipped.write_bytes(trimesh.exchange.stl.export_stl(trimesh.Trimesh(ref.vertices, ref.faces[:, ::-1])))
-    assert "inwards" in _same_error(flipped)
+    for path in (open_mesh, flipped):  # not refused: both readers clean them the same way (vleo.geometry.intake)
+        a, b = load_mesh(path), read_dsmc_mesh(path)
+        assert intake_report(a) == intake_report(b) and intake_report(a) is not None
+        assert np.array_equal(a.faces, b.faces) and np.array_equal(a.vertices, b.vertices)
+    assert intake_report(load_mesh(open_mesh))["open_shells"] == 1
+    assert intake_report(load_mesh(flipped))["shells_turned_outward"] == 1
     nan = tmp_path / "nan.stl"
     v = np.array(ref.vertices)
     v[3] = np.nan

@@ -159,3 +159,19 @@ def test_nothing_left_is_refused():
         accept_body(trimesh.Trimesh(v, [[0, 1, 2]], process=False), "m.stl")
     with pytest.raises(VleoInputError, match="non-finite"):
         accept_body(trimesh.Trimesh(v * np.nan, [[0, 1, 3]], process=False), "m.stl")
+
+
+def test_flat_shell_and_sheet_give_the_same_plate(atm):
+    """A plate exported as a squashed box (a flat closed shell: both sides as triangles) and as a single sheet:
+    the same panel drag, and in the DSMC the same drag within the error bars, no leaks."""
+    from vleo.dsmc.api import run_dsmc
+
+    sheet = plate(60.0)
+    # the other side triangulated across the other diagonal and wound the other way: closed, no volume
+    squashed = trimesh.Trimesh(sheet.vertices, np.vstack([sheet.faces, [[0, 3, 1], [1, 3, 2]]]), process=False)
+    rep = intake_report(accept_body(squashed))
+    assert rep["flat_shells"] == 1 and rep["open_shells"] == 0 and rep["duplicates_removed"] == 0
+    ref = plate_drag_closed_form(atm, 60.0)
+    assert abs(panel_loads(squashed, atm, SURFACE).drag_N - ref) <= 1e-6 * ref
+    res = run_dsmc(squashed, atm, SURFACE, 100_000, seed=4, threads=2, batches=16)
+    assert res.leaked_particles == 0 and abs(res.drag_N - ref) < N_SIGMA * res.drag_stderr_N

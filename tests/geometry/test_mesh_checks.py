@@ -9,6 +9,7 @@ from vleo.errors import VleoInputError
 from vleo.geometry.bodies import MeshResolution
 from vleo.geometry.build import reference_body
 from vleo.geometry.flow_facts import projected_area
+from vleo.geometry.intake import intake_report
 from vleo.geometry.mesh_checks import check_closed, check_size, far_offset
 from vleo.geometry.mesh_io import load_mesh, read_dsmc_mesh
 from vleo.geometry.meshinfo import projected_area as yz_area
@@ -37,17 +38,25 @@ def _collinear():
 
 
 @pytest.mark.parametrize("reader", [load_mesh, read_dsmc_mesh])
-@pytest.mark.parametrize("make,message", [(_collinear, r"all its 4 triangles are degenerate \(zero area\)"), (_flat_box, "degenerate")])
-def test_degenerate_meshes_are_refused_by_every_reader(tmp_path, reader, make, message):
-    path = _write(tmp_path / "bad.stl", make())
-    with pytest.raises(VleoInputError, match=message):
+def test_degenerate_meshes_are_refused_by_every_reader(tmp_path, reader):
+    path = _write(tmp_path / "bad.stl", _collinear())
+    with pytest.raises(VleoInputError, match=r"all its 4 triangles are degenerate \(zero area\)"):
         reader(path)
 
 
-@pytest.mark.parametrize("make", [_collinear, _flat_box])
-def test_the_panel_model_refuses_them_too(make):
+@pytest.mark.parametrize("reader", [load_mesh, read_dsmc_mesh])
+def test_a_flat_box_is_a_plate_given_with_both_sides(tmp_path, reader):
+    """The squashed box: its 8 side triangles are degenerate and dropped, its top and bottom are one flat shell
+    (vleo.geometry.intake: both sides given), 0.5 x 0.2 m seen from either side, no volume."""
+    rep = intake_report(reader(_write(tmp_path / "flat.stl", _flat_box())))
+    assert rep["degenerate_removed"] == 8 and rep["flat_shells"] == 1 and rep["closed_shells"] == 0
+    assert np.isclose(rep["wetted_area_m2"], 2 * 0.5 * 0.2, rtol=1e-9) and rep["volume_m3"] == 0.0
+
+
+def test_the_panel_model_refuses_them_too():
     with pytest.raises(VleoInputError, match="degenerate"):
-        AeroMesh.from_mesh(make())
+        AeroMesh.from_mesh(_collinear())
+    assert len(AeroMesh.from_mesh(_flat_box()).areas) == 4  # the flat shell's sides are panels already
 
 
 def test_decay_meshes_get_the_same_checks(tmp_path):

@@ -64,7 +64,9 @@ def add_panel_options(p) -> None:
 
 def add_parser(sub):
     p = sub.add_parser("aero", help="attitude database (forces, moments, coefficients) from the exact panel model")
-    pf.add_input(p, "mesh", help="closed triangle mesh in metres (STL, OBJ, PLY), nose at x = 0, flow along +x")
+    pf.add_input(p, "mesh", help="triangle mesh (STL, OBJ, PLY; closed shells and open sheets, vleo mesh check), "
+                                 "nose at x = 0, flow along +x")
+    pf.add_units(p)
     from vleo.commands.dsmc import add_wall_options
 
     add_wall_options(p)
@@ -143,8 +145,8 @@ def run(args) -> int:
         from vleo.geometry.mesh_checks import check_size
         from vleo.geometry.mesh_io import load_mesh
 
-        mesh = load_mesh(args.mesh)  # the checks and messages of `vleo dsmc` (vleo.geometry.mesh_checks)
         size_warnings: list = []
+        mesh = load_mesh(args.mesh, args.units, size_warnings)  # the checks and messages of `vleo dsmc`
         check_size(mesh, f"mesh {args.mesh!r}", size_warnings)  # likely millimetres: warned as `vleo dsmc` warns
         am = AeroMesh.from_mesh(mesh)
         check_shading_points(len(am.areas), args.shading_samples, args.shading)

@@ -27,6 +27,7 @@ def add_parser(sub):
     pf.add_input(p, "--panel-mesh", default=None,
                  help="with a RESULT.json: scale the panel model on this mesh to the DSMC C_D A at the "
                       "free stream of --atmosphere (default: the paper's 350 km Table 3)")
+    pf.add_units(p)
     pf.add_choice(p, "--panel", default="aero", choices=["aero", "sentman"],
                    help="panel model of mesh bodies: aero (exact model of the DSMC's wall, default) or sentman")
     pf.add_choice(p, "--sentman-model", default="sentman", choices=["sentman", "appendix_b", "maxwell"],
@@ -75,7 +76,7 @@ def run(args) -> int:
     with outputs:
         ref_atm = pf.atmosphere_input("--atmosphere", args.atmosphere) if args.atmosphere is not None else None
         model, meta = load_body(args.body, args.alpha_t, args.g, args.panel_mesh, args.sentman_model, args.panel,
-                                ref_atm, reference_name=f"--atmosphere {args.atmosphere!r}")
+                                ref_atm, reference_name=f"--atmosphere {args.atmosphere!r}", units=args.units)
         for note in meta.get("notes", []):
             print(f"vleo decay: note: {note}", file=sys.stderr)
         res = decay(model, args.mass, args.start_km, args.solar, args.start_date, args.reentry_km,

@@ -42,7 +42,9 @@ def wall_label(surface) -> str:
 
 def add_parser(sub):
     p = sub.add_parser("dsmc", help="free-molecular DSMC of a closed triangle mesh (drag, lift, Cd, fields)")
-    pf.add_input(p, "mesh", help="closed triangle mesh in metres (STL, OBJ, PLY), flow along +x")
+    pf.add_input(p, "mesh", help="triangle mesh (STL, OBJ, PLY; closed shells and open sheets, vleo mesh check), "
+                                 "flow along +x")
+    pf.add_units(p)
     add_wall_options(p)
     pf.add_number(p, "--particles", lo=1, hi=1e12, integer=True, required=True, help="test particles in total")
     pf.add_number(p, "--seed", lo=0, hi=2**64 - 1, integer=True, required=True, help="random seed")
@@ -162,7 +164,7 @@ def run(args) -> int:
             except VleoInputError as exc:
                 raise VleoInputError(f"--species: {exc}") from None
         field = _field_spec(args) if args.field_out else None
-        mesh = load_mesh(args.mesh)
+        mesh = load_mesh(args.mesh, args.units, warnings)
         check_size(mesh, f"mesh {args.mesh!r}", warnings)
         check_memory(len(mesh.faces), f"mesh {args.mesh!r}")
         progress = sys.stderr.isatty() and not args.no_progress

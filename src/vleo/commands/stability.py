@@ -19,7 +19,9 @@ CG_OFFSET_LIMIT_PCT = 100.0  # a CG within one body length of the volume centroi
 def add_parser(sub):
     p = sub.add_parser("stability", help="static pitch/yaw stability about the CG: C_m_alpha, C_n_beta, "
                                          "neutral point, static margin, stiffness, trims, roll moment")
-    pf.add_input(p, "mesh", help="closed triangle mesh in metres (STL, OBJ, PLY), nose at x = 0, flow along +x")
+    pf.add_input(p, "mesh", help="triangle mesh (STL, OBJ, PLY; closed shells and open sheets, vleo mesh check), "
+                                 "nose at x = 0, flow along +x")
+    pf.add_units(p)
     pf.add_number(p, "--alpha-t", lo=0.0, hi=1.0, required=True, help="energy accommodation alpha_T")
     pf.add_number(p, "--g", lo=0.0, hi=1.0, required=True, help="diffuse fraction g (PICLas MomentumACC)")
     pf.add_checked(p, "--cg", spec=pf.POINT, default=None, help="centre of mass x,y,z in m (default: volume centroid)")
@@ -75,8 +77,8 @@ def run(args) -> int:
         from vleo.geometry.mesh_checks import check_size
         from vleo.geometry.mesh_io import load_mesh
 
-        mesh = load_mesh(args.mesh)  # the checks and messages of `vleo dsmc` (vleo.geometry.mesh_checks)
         size_warnings: list = []
+        mesh = load_mesh(args.mesh, args.units, size_warnings)  # the checks and messages of `vleo dsmc`
         check_size(mesh, f"mesh {args.mesh!r}", size_warnings)  # likely millimetres: warned as `vleo dsmc` warns
         am = AeroMesh.from_mesh(mesh)
         import warnings as _w

@@ -29,6 +29,10 @@ from vleo.errors import VleoInputError
 from vleo.geometry.mesh_checks import DEGENERATE_REL_AREA, ZERO_VOLUME_REL, check_finite_size
 
 MERGE_REL = 1e-7  # vertices closer than this fraction of the bounding-box diagonal are one vertex
+# two-sided flags per triangle: 0 a closed shell's (one-sided, outward), SHEET an open sheet's (one triangle, both
+# sides), FLAT a flat closed shell's (zero volume: both sides given as triangles of their own; reached from behind
+# where the two sides coincide, it reflects on the side the molecule comes from, as a sheet does)
+SHEET, FLAT = 1, 2
 _REPORT_KEY = "vleo_intake"
 _FLAGS_KEY = "vleo_two_sided"
 
@@ -40,7 +44,8 @@ def intake_report(mesh) -> dict | None:
 
 
 def two_sided_flags(mesh) -> np.ndarray:
-    """Per triangle (mesh face order) int8: 1 where the triangle belongs to an open sheet (a two-sided wall), else 0."""
+    """Per triangle (mesh face order) int8: SHEET (1) for an open sheet's triangle (a two-sided wall), FLAT (2) for a
+    flat closed shell's (both sides given), 0 for a closed shell's."""
     meta = getattr(mesh, "metadata", None)
     flags = meta.get(_FLAGS_KEY) if isinstance(meta, dict) else None
     if flags is None or len(flags) != len(mesh.faces):
@@ -53,7 +58,7 @@ def is_single_solid(mesh) -> bool:
     what manifold3d and the convex test take as they are."""
     report = intake_report(mesh)
     return report is None or (report["closed_shells"] == 1 and report["open_shells"] == 0
-                              and report["non_manifold_edges"] == 0)
+                              and report["flat_shells"] == 0 and report["non_manifold_edges"] == 0)
 
 
 def body_center_mass(mesh) -> np.ndarray:
@@ -179,9 +184,15 @@ def intake(mesh, name: str = "mesh"):
         if is_closed:
             before = shell.faces.copy()
             trimesh.repair.fix_normals(shell, multibody=False)
-            is_closed = shell.is_winding_consistent and shell.volume > ZERO_VOLUME_REL * box_volume
+            is_closed = shell.is_winding_consistent
         if not is_closed:
-            two_sided[idx] = 1
+            two_sided[idx] = SHEET
+            continue
+        if not shell.volume > ZERO_VOLUME_REL * box_volume:
+            # closed, consistently wound, no volume: a flat shell, a sheet given with both its sides
+            # (a panel exported as a squashed box); each side faces its own way already
+            two_sided[idx] = FLAT
+            faces[idx] = shell.faces
             continue
         changed = ~(np.sort(before, axis=1) == np.sort(shell.faces, axis=1)).all(axis=1)  # not expected
         if changed.any():  # pragma: no cover (fix_normals only reorders corners)
@@ -196,25 +207,28 @@ def intake(mesh, name: str = "mesh"):
 
     out = trimesh.Trimesh(vertices, faces, process=False)
     out.remove_unreferenced_vertices()
-    sheet_area = float(out.area_faces[two_sided == 1].sum())
+    sheet_area = float(out.area_faces[two_sided == SHEET].sum())
+    flat_area = float(out.area_faces[two_sided == FLAT].sum())
     edge_id, counts = _edge_table(np.asarray(out.faces))
     if closed:
         volume, cm, method = _union(closed, boxes)
     else:
         volume, cm, method = 0.0, np.asarray(out.centroid, float), "no closed shell: no volume"
-        if sheet_area > 0:
-            w = out.area_faces * (two_sided == 1)
+        if sheet_area + flat_area > 0:
+            w = out.area_faces * (two_sided != 0)
             cm = (out.triangles_center * w[:, None]).sum(axis=0) / w.sum()
     report = {
         "triangles_read": int(len(mesh.faces)), "triangles": int(len(out.faces)),
         "merge_tolerance_m": tol, "vertices": int(len(out.vertices)),
         "degenerate_removed": int(degenerate.sum()), "duplicates_removed": int(duplicate.sum()),
-        "shells": n_shells, "closed_shells": len(closed), "open_shells": n_shells - len(closed),
+        "shells": n_shells, "closed_shells": len(closed),
+        "open_shells": int(len(np.unique(label[two_sided == SHEET]))),
         "open_edges": int((counts == 1).sum()), "non_manifold_edges": int((counts > 2).sum()),
         "triangles_flipped": flipped, "shells_turned_outward": inverted,
-        "two_sided_triangles": int(two_sided.sum()), "sheet_area_m2": sheet_area,
+        "flat_shells": int(len(np.unique(label[two_sided == FLAT]))),
+        "two_sided_triangles": int((two_sided != 0).sum()), "sheet_area_m2": sheet_area, "flat_area_m2": flat_area,
         "closed_area_m2": float(out.area_faces[two_sided == 0].sum()),
-        "wetted_area_m2": float(out.area_faces[two_sided == 0].sum() + 2.0 * sheet_area),
+        "wetted_area_m2": float(out.area_faces[two_sided == 0].sum() + flat_area + 2.0 * sheet_area),
         "volume_m3": float(volume), "volume_method": method, "center_mass_m": [float(c) for c in cm],
     }
     out.metadata[_REPORT_KEY] = report
@@ -227,7 +241,7 @@ def doubled_sheets(mesh):
     the flow on its side), closed shells as they are. Returns mesh as given when it has no sheet."""
     import trimesh
 
-    flags = two_sided_flags(mesh) == 1
+    flags = two_sided_flags(mesh) == SHEET  # a flat shell has its two sides already
     if not flags.any():
         return mesh
     faces = np.asarray(mesh.faces)

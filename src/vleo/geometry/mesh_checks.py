@@ -68,6 +68,52 @@ def check_size(mesh: trimesh.Trimesh, name: str, warnings: list) -> float:
     return extent
 
 
+UNIT_CHOICES = ("auto", "m", "cm", "mm")  # --units of every command that reads a mesh
+UNIT_DIVISORS = {"m": 1.0, "cm": 100.0, "mm": 1000.0}  # file units per metre (divided: correctly rounded)
+
+
+def detect_units(extent: float) -> str:
+    """The unit of a file whose largest extent is `extent` (file units): metres when that is a plausible
+    satellite size (PLAUSIBLE_EXTENT_M), else the first of mm, cm that makes it one, else metres."""
+    lo, hi = PLAUSIBLE_EXTENT_M
+    if lo <= extent <= hi:
+        return "m"
+    for unit in ("mm", "cm"):
+        if lo <= extent / UNIT_DIVISORS[unit] <= hi:
+            return unit
+    return "m"
+
+
+def resolve_units(vertices, units: str, name: str, warnings: list | None = None) -> str:
+    """The unit a mesh is read in for `--units` (auto|m|cm|mm; `units:` of custom_bodies): `auto` detects it
+    (detect_units) and, when that is not metres, says so (stderr and `warnings`) as check_size warns."""
+    import sys
+
+    if units not in UNIT_CHOICES:
+        raise VleoInputError(f"--units must be one of {', '.join(UNIT_CHOICES)}, got {units!r}")
+    if units != "auto":
+        return units
+    v = np.asarray(vertices, float)
+    if len(v) == 0 or not np.isfinite(v).all():
+        return "m"  # the finite-size check names what is wrong
+    extent = float(np.ptp(v, axis=0).max())
+    unit = detect_units(extent)
+    if unit != "m":
+        lo, hi = PLAUSIBLE_EXTENT_M
+        msg = (f"warning: {name} size {extent:.6g} is outside the plausible {lo:g}-{hi:g} m: read as {unit} "
+               f"(--units auto; give --units m to read metres)")
+        print(msg, file=sys.stderr)
+        if warnings is not None:
+            warnings.append(msg)
+    return unit
+
+
+def in_metres(vertices, unit: str) -> np.ndarray:
+    """Vertices in file units `unit` -> metres (divided by UNIT_DIVISORS: a mm file's 1000 is exactly 1 m)."""
+    v = np.asarray(vertices, float)
+    return v if unit == "m" else v / UNIT_DIVISORS[unit]
+
+
 def _far_hint(mesh) -> str:
     """A note for a "not closed" message when the body lies so far from the origin that STL's float32 coordinates
     cannot resolve it there (empty otherwise)."""

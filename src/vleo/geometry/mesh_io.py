@@ -15,15 +15,17 @@ from vleo.errors import VleoInputError
 from vleo.geometry.closed_mesh import ClosedMesh, binary_stl_corners
 from vleo.geometry.convexity import recorded_convexity, with_recorded_convexity
 from vleo.geometry.intake import accept_body
-from vleo.geometry.mesh_checks import check_finite_size
+from vleo.geometry.mesh_checks import check_finite_size, in_metres, resolve_units
 
 if TYPE_CHECKING:  # trimesh is imported where a function needs it: the DSMC's own path does without
     import trimesh
 
 
-def load_mesh(path) -> trimesh.Trimesh:
+def load_mesh(path, units: str = "m", warnings: list | None = None) -> trimesh.Trimesh:
     """Read a mesh file (STL, OBJ, PLY, ...) in metres: a closed outward shell as it is, anything else (open sheets,
-    several shells, duplicates, any winding) through vleo.geometry.intake (`accept_body`)."""
+    several shells, duplicates, any winding) through vleo.geometry.intake (`accept_body`). `units`: the file's unit
+    (auto|m|cm|mm, vleo.geometry.mesh_checks.resolve_units; auto's guess, when not metres, warned and kept in
+    `warnings`); the mesh is returned in metres, its unit in `metadata["vleo_units"]`."""
     import trimesh
 
     path = Path(path)
@@ -38,9 +40,14 @@ def load_mesh(path) -> trimesh.Trimesh:
     if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
         raise VleoInputError(f"no triangles could be read from {str(path)!r}: not an STL, OBJ or PLY mesh "
                              "(or an empty one)")
+    unit = resolve_units(mesh.vertices, units, f"mesh {str(path)!r}", warnings)
+    if unit != "m":
+        mesh.vertices = in_metres(mesh.vertices, unit)
     check_finite_size(mesh, repr(str(path)))  # before merging vertices: NaNs and unit errors named as such
     mesh.process(validate=False)  # what load_mesh(process=True) does
-    return with_recorded_convexity(accept_body(mesh, repr(str(path))), path)
+    mesh = with_recorded_convexity(accept_body(mesh, repr(str(path))), path)
+    mesh.metadata["vleo_units"] = unit
+    return mesh
 
 
 def read_dsmc_mesh(path):

@@ -80,6 +80,9 @@ class SentmanMesh:
             import trimesh
 
             object.__setattr__(self, "mesh", trimesh.Trimesh(*(np.asarray(a) for a in self.mesh), process=False))
+        from vleo.geometry.intake import doubled_sheets
+
+        object.__setattr__(self, "mesh", doubled_sheets(self.mesh))  # a two-sided sheet: one panel per side
         if self.model not in ("sentman", "appendix_b"):
             raise VleoInputError(f"unknown Sentman model {self.model!r} (use 'sentman' or 'appendix_b')")
 

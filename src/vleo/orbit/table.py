@@ -41,11 +41,12 @@ def _panel_model(mesh, surface, panel, sentman_model):
 
 
 def load_body(path, alpha_t=None, g=None, panel_mesh=None, sentman_model: str = "sentman", panel: str = "aero",
-              reference_atm=None, reference_name: str | None = None):
+              reference_atm=None, reference_name: str | None = None, units: str = "m"):
     """(DragModel, meta) from a `vleo dsmc` RESULT.json or a closed mesh (metres, flow along +x).
 
     panel: "aero" (default; the exact panel model of the DSMC's wall, `vleo.orbit.aero_drag.AeroPanel`) or
-    "sentman" (`SentmanMesh` with `sentman_model`, the earlier stand-in).
+    "sentman" (`SentmanMesh` with `sentman_model`, the earlier stand-in). units: the mesh file's unit (auto|m|cm|mm,
+    vleo.geometry.mesh_checks.resolve_units).
     RESULT.json alone: its C_D A as a constant. RESULT.json + panel_mesh: the panel model on that mesh scaled
     to the DSMC C_D A at `reference_atm` (default: the paper's 350 km free stream; the workflow passes the
     study's results/atmosphere.json), so non-convex bodies keep their multiple reflections. Mesh: the panel
@@ -84,8 +85,9 @@ def load_body(path, alpha_t=None, g=None, panel_mesh=None, sentman_model: str = 
         what = f"{reference_name or 'the atmosphere'} (the panel model's scaling)" if reference_atm is not None else \
             "the paper's 350 km free stream (the default of the scaling; give --atmosphere for another)"
         meta["notes"] = check_atmosphere(data, atm_used, repr(str(path)), what)
-        mesh = _load_mesh(panel_mesh)
-        meta["warnings"] = _size_warnings(mesh, panel_mesh)
+        unit_warnings: list = []
+        mesh = _load_mesh(panel_mesh, units, unit_warnings)
+        meta["warnings"] = unit_warnings + _size_warnings(mesh, panel_mesh)
         if panel == "aero":
             from vleo.orbit.aero_drag import dsmc_scaled_aero
 
@@ -98,8 +100,9 @@ def load_body(path, alpha_t=None, g=None, panel_mesh=None, sentman_model: str = 
     if path.suffix.lower() in MESH_SUFFIXES:
         if alpha_t is None or g is None:
             raise VleoInputError("a mesh body needs --alpha-t and --g for its panel model")
-        mesh = _load_mesh(path)
-        warnings = _size_warnings(mesh, path)
+        warnings: list = []
+        mesh = _load_mesh(path, units, warnings)
+        warnings += _size_warnings(mesh, path)
         model = _panel_model(mesh, Surface(float(alpha_t), float(g)), panel, sentman_model)
         return model, {"body": path.stem, "alpha_t": float(alpha_t), "g": float(g), "source": str(path),
                        "panel": panel, "scale": 1.0, "warnings": warnings}
@@ -115,12 +118,12 @@ def _size_warnings(mesh, path) -> list:
     return warnings
 
 
-def _load_mesh(path):
+def _load_mesh(path, units: str = "m", warnings: list | None = None):
     """A decay body's mesh, read and checked as every command reads one (`vleo.geometry.mesh_io.load_mesh`: the
     checks and messages of `vleo dsmc`, vleo.geometry.mesh_checks), with the convexity recorded beside a study STL."""
     from vleo.geometry.mesh_io import load_mesh
 
-    return load_mesh(path)
+    return load_mesh(path, units, warnings)
 
 
 def decay_table(bodies: dict, scenarios=("low", "moderate", "high"), start_kms=(350.0,), reference=None,
