@@ -57,7 +57,8 @@ def main(argv=None) -> int:
         preflight.check_parsed(sub, args)  # every option's declared limits, before the command runs
         return int(args.func(args) or 0)
     except VleoInputError as exc:
-        print(f"vleo {args.command}: error: {plain_message(exc)}", file=sys.stderr)
+        name = "mesh check" if args.command == "mesh-check" else args.command
+        print(f"vleo {name}: error: {plain_message(exc)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt as exc:
         signum = getattr(exc, "signum", signal.SIGINT)

@@ -11,6 +11,7 @@ import numpy as np
 
 from vleo import preflight as pf
 from vleo.errors import VleoInputError
+from vleo.geometry.intake import MERGE_REL
 
 COMMAND = "mesh-check"  # `vleo mesh check` is this command (vleo.cli maps the two words onto it)
 REPAIR_SUFFIXES = (".stl", ".obj", ".ply")
@@ -22,6 +23,7 @@ def add_parser(sub):
                        help="what a mesh file holds (shells, sheets, units, volume, A_ref) and what each command "
                             "does with it (also `vleo mesh check`)")
     pf.add_input(p, "mesh", help="triangle mesh (STL, OBJ, PLY or another format trimesh reads)")
+    pf.add_units(p)
     pf.add_output(p, "--json", suffixes=(".json",), default=None, help="also write the report as JSON")
     pf.add_output(p, "--repair", suffixes=REPAIR_SUFFIXES, default=None,
                   help=f"write the cleaned mesh (STL, OBJ or PLY); refused (exit 2) if its volume or wetted area "
@@ -72,30 +74,36 @@ def _raw_facts(raw) -> dict:
     return {"area_m2": area, "volume_m3": volume}
 
 
-def report_of(path) -> tuple[dict, object]:
-    """(report, cleaned mesh) of the mesh file `path`."""
+def report_of(path, units: str = "m") -> tuple[dict, object]:
+    """(report, cleaned mesh) of the mesh file `path` read in `units` (auto|m|cm|mm); lengths in metres."""
     from vleo.geometry.flow_facts import projected_area
     from vleo.geometry.intake import intake
+    from vleo.geometry.mesh_checks import in_metres, resolve_units
 
     raw = _read_raw(path)
     name = f"MESH {str(path)!r}"
+    file_extent = float(np.ptp(np.asarray(raw.vertices, float), axis=0).max())
+    unit = resolve_units(raw.vertices, units, f"mesh {str(path)!r}")
+    if unit != "m":
+        raw.vertices = in_metres(raw.vertices, unit)
     clean = intake(raw, name)
     from vleo.geometry.intake import intake_report
 
     rep = dict(intake_report(clean))
     lo, hi = clean.bounds
-    extent = float((hi - lo).max())
     rep["file"] = str(path)
     rep["extent_m"] = [float(e) for e in hi - lo]
     rep["bounds_m"] = [[float(x) for x in lo], [float(x) for x in hi]]
-    rep["likely_units"] = likely_units(extent)
+    rep["units"] = unit
+    rep["likely_units"] = likely_units(file_extent)
     rep["a_ref_m2"] = projected_area(clean, [1.0, 0.0, 0.0])
     rep["a_ref_note"] = "projected area along +x (the zero-attitude free stream) of every shell and sheet"
     rep["raw"] = _raw_facts(raw)
-    n_c, n_o = rep["closed_shells"], rep["open_shells"]
+    n_c, n_o = rep["closed_shells"], rep["open_shells"] + rep["flat_shells"]
     solid = f"{n_c} closed shell(s) as solids (outside found whatever the winding)" if n_c else "no solid"
     sheets = f"{n_o} open sheet(s) as two-sided walls" if n_o else "no sheet"
-    scale = "" if rep["likely_units"] == "m" else f"; it looks like {rep['likely_units']}: give --units or scale it"
+    scale = "" if rep["likely_units"] == unit else (f"; read as {unit}, it looks like {rep['likely_units']}: "
+                                                    f"give --units {rep['likely_units'].split()[0]} (or auto)")
     rep["commands"] = {
         "dsmc": f"traces {solid} and {sheets} (a molecule reflects on the side of a sheet it comes from); moment "
                 f"point: the centre of mass of the closed shells{scale}",
@@ -111,13 +119,15 @@ def _print(rep) -> None:
     lines = [
         f"{rep['file']}: {rep['triangles_read']} triangles read, {rep['triangles']} kept "
         f"({rep['duplicates_removed']} duplicates, {rep['degenerate_removed']} degenerate removed; vertices merged "
-        f"within {rep['merge_tolerance_m']:.3g} m)",
+        f"within {rep['merge_tolerance_m']:.3g} m, {MERGE_REL:g} of the body's diagonal)",
         f"shells: {rep['shells']} ({rep['closed_shells']} closed, {rep['open_shells']} open sheets); "
         f"open edges {rep['open_edges']}, non-manifold edges {rep['non_manifold_edges']}; "
+        f"{rep['flat_shells']} flat closed shells (sheets with both sides given); "
         f"{rep['triangles_flipped']} triangles flipped, {rep['shells_turned_outward']} shells turned outward",
-        f"extent {' x '.join(f'{e:.6g}' for e in rep['extent_m'])} (file units), likely units: {rep['likely_units']}",
-        f"volume {rep['volume_m3']:.6g} ({rep['volume_method']}), wetted area {rep['wetted_area_m2']:.6g} "
-        f"(sheets counted on both sides), A_ref {rep['a_ref_m2']:.6g} ({rep['a_ref_note']})",
+        f"extent {' x '.join(f'{e:.6g}' for e in rep['extent_m'])} m (read as {rep['units']}), likely units of the "
+        f"file: {rep['likely_units']}",
+        f"volume {rep['volume_m3']:.6g} m^3 ({rep['volume_method']}), wetted area {rep['wetted_area_m2']:.6g} m^2 "
+        f"(sheets counted on both sides), A_ref {rep['a_ref_m2']:.6g} m^2 ({rep['a_ref_note']})",
     ]
     lines += [f"vleo {cmd}: {what}" for cmd, what in rep["commands"].items()]
     print("\n".join(lines))
@@ -131,7 +141,7 @@ def _check_repair(rep, written) -> None:
     checks = [("volume", rep["volume_m3"], back["volume_m3"]),
               ("wetted area", rep["wetted_area_m2"], back["wetted_area_m2"]),
               ("surface area", rep["raw"]["area_m2"], rep["closed_area_m2"] + rep["sheet_area_m2"])]
-    if rep["raw"]["volume_m3"] is not None:
+    if rep["raw"]["volume_m3"] is not None and rep["shells"] == rep["closed_shells"] == 1:
         checks.append(("volume", rep["raw"]["volume_m3"], rep["volume_m3"]))
     for what, before, after in checks:
         if abs(after - before) > REPAIR_REL_TOL * max(abs(before), 1e-300):
@@ -142,7 +152,7 @@ def _check_repair(rep, written) -> None:
 def run(args) -> int:
     outputs = pf.OutputSet(COMMAND, {"MESH": args.mesh}, {"--json": args.json, "--repair": args.repair})
     with outputs:
-        rep, clean = report_of(args.mesh)
+        rep, clean = report_of(args.mesh, args.units)
         if args.repair:
             target = outputs.path("--repair")
             clean.export(target)
