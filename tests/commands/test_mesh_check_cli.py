@@ -59,3 +59,25 @@ def test_missing_file_is_one_line(tmp_path, capsys):
     assert main(["mesh", "check", str(tmp_path / "none.stl")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "none.stl" in err[0]
+
+
+def test_every_command_flies_the_cad_export_in_millimetres(tmp_path, capsys):
+    """The soup-and-panel export in mm, `--units auto`: read in mm with one warning, cleaned with a note, and the
+    cleaning recorded in each command's JSON; dsmc and aero agree on the frontal area."""
+    path = _cad_export(tmp_path / "sat.stl")
+    common = ["--alpha-t", "1", "--g", "0.9", "--units", "auto"]
+    runs = {"dsmc": ["--particles", "20000", "--seed", "1", "--threads", "1", "--no-progress",
+                     "--out", str(tmp_path / "r.json")],
+            "aero": ["--aoa", "0,5", "--out", str(tmp_path / "db.csv")],
+            "stability": ["--out", str(tmp_path / "s.json")]}
+    meta = {}
+    for cmd, extra in runs.items():
+        assert main([cmd, str(path)] + common + extra) == 0, cmd
+        err = capsys.readouterr().err
+        assert err.count("read as mm") == 1 and "cleaned" in err, (cmd, err)
+        out = tmp_path / {"dsmc": "r.json", "aero": "db.json", "stability": "s.json"}[cmd]
+        meta[cmd] = json.loads(out.read_text())
+        assert meta[cmd]["mesh_units"] == "mm" and meta[cmd]["mesh_intake"]["open_shells"] == 1, cmd
+    assert np.isclose(meta["dsmc"]["a_ref_m2"], 0.03, rtol=1e-7) and np.isclose(meta["aero"]["a_ref_m2"], 0.03,
+                                                                                rtol=1e-7)
+    assert meta["dsmc"]["leaked_particles"] == 0

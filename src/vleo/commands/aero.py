@@ -183,6 +183,9 @@ def run(args) -> int:
                       "chi, cos chi, 0), s = u x l; c_roll = M_x, c_pitch = M_z, c_yaw = M_y on q A_ref L_ref",
             "warnings": warnings, "vleo_version": __version__, "csv": out.name,
         }
+        from vleo.geometry.intake import add_mesh_record
+
+        add_mesh_record(meta, mesh, f"mesh {args.mesh!r}", "aero")
         staged = outputs.path("--out")
         df.to_csv(staged, index=False, float_format="%.10g")
         meta["wall_s"] = time.perf_counter() - t0

@@ -143,6 +143,7 @@ def check_options(args) -> None:
 def run(args) -> int:
     from vleo.dsmc import run_dsmc
     from vleo.dsmc.memory import check_memory
+    from vleo.geometry.intake import add_mesh_record
     from vleo.geometry.mesh_checks import check_size
     from vleo.geometry.mesh_io import load_mesh
     from vleo.plots.field import write_field_outputs
@@ -175,6 +176,7 @@ def run(args) -> int:
                        variance_reduction=args.variance_reduction)
         out = res.to_dict()
         out["mesh"] = str(Path(args.mesh))
+        add_mesh_record(out, mesh, f"mesh {args.mesh!r}", "dsmc")
         if args.surface_out:
             res.surface.write(outputs.path("--surface-out"))
             out["surface_out"] = args.surface_out

@@ -104,6 +104,9 @@ def run(args) -> int:
                    "sign_convention": "vleo.physics.frames; cm_alpha = dC_pitch/dchi, cn_beta = -dC_yaw/dbeta per "
                                       "rad, positive = restoring (stable); static margin = (neutral point - CG) / L",
                    "warnings": warnings, "vleo_version": __version__, "wall_s": time.perf_counter() - t0}
+        from vleo.geometry.intake import add_mesh_record
+
+        add_mesh_record(summary, mesh, f"mesh {args.mesh!r}", "stability")
         write_json(staged, summary)
     print(f"{Path(args.mesh).name}: {st.verdict}; C_m_alpha {st.cm_alpha_per_rad:+.4g}/rad, C_n_beta "
           f"{st.cn_beta_per_rad:+.4g}/rad, neutral point x = {st.cp_x_m:.{_digits(st)}g} m, static margin "

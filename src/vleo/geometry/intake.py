@@ -264,3 +264,28 @@ def accept_body(mesh, name: str = "mesh"):
     except VleoInputError:
         check_finite_size(mesh, name)  # these refusals stand; a topology one sends the mesh to intake
     return intake(mesh, name)
+
+
+def intake_note(mesh, name: str) -> str | None:
+    """One line on what `intake` did to a command's mesh (None for a mesh taken as it was)."""
+    r = intake_report(mesh)
+    if r is None:
+        return None
+    return (f"{name} cleaned (vleo mesh check says more): {r['shells']} shells ({r['closed_shells']} closed, "
+            f"{r['open_shells']} open sheets and {r['flat_shells']} flat shells flown two-sided), "
+            f"{r['duplicates_removed']} duplicate and {r['degenerate_removed']} degenerate triangles removed, "
+            f"{r['triangles_flipped']} flipped; volume {r['volume_m3']:.6g} m^3 ({r['volume_method']})")
+
+
+def add_mesh_record(meta: dict, mesh, name: str, command: str) -> None:
+    """The cleaning of a command's mesh in its output JSON (`mesh_intake`, `mesh_units`: keys added only when the
+    mesh was cleaned or read in a unit other than metres, so that other outputs keep their keys) and on stderr."""
+    import sys
+
+    note = intake_note(mesh, name)
+    if note is not None:
+        print(f"vleo {command}: note: {note}", file=sys.stderr)
+        meta["mesh_intake"] = intake_report(mesh)
+    units = getattr(mesh, "metadata", {}).get("vleo_units", "m") if hasattr(mesh, "metadata") else "m"
+    if units != "m":
+        meta["mesh_units"] = units
