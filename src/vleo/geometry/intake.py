@@ -173,13 +173,16 @@ def intake(mesh, name: str = "mesh"):
     two_sided = np.zeros(len(faces), np.int8)
     closed, boxes, inverted, flipped = [], [], 0, 0
     n_shells = int(label.max()) + 1
+    members = np.argsort(label, kind="stable")  # the triangles of shell s: members[starts[s]:starts[s + 1]]
+    starts = np.searchsorted(label[members], np.arange(n_shells + 1))
     box_volume = float(np.prod(hi - lo))
     for s in range(n_shells):
-        idx = np.flatnonzero(label == s)
+        idx = members[starts[s]:starts[s + 1]]
         sub_faces = faces[idx]
         own = np.unique(np.sort(sub_faces[:, [0, 1, 1, 2, 2, 0]].reshape((-1, 2)), axis=1), axis=0,
                         return_counts=True)[1]
-        shell = trimesh.Trimesh(vertices, sub_faces, process=False)
+        used, local = np.unique(sub_faces, return_inverse=True)  # the shell's own vertices only: O(shell) work
+        shell = trimesh.Trimesh(vertices[used], local.reshape((-1, 3)), process=False)
         is_closed = bool((own == 2).all())
         if is_closed:
             before = shell.faces.copy()
@@ -192,16 +195,16 @@ def intake(mesh, name: str = "mesh"):
             # closed, consistently wound, no volume: a flat shell, a sheet given with both its sides
             # (a panel exported as a squashed box); each side faces its own way already
             two_sided[idx] = FLAT
-            faces[idx] = shell.faces
+            faces[idx] = used[shell.faces]
             continue
-        changed = ~(np.sort(before, axis=1) == np.sort(shell.faces, axis=1)).all(axis=1)  # not expected
-        if changed.any():  # pragma: no cover (fix_normals only reorders corners)
-            raise VleoInputError(f"{name}: internal error: winding repair changed triangles")
-        same = np.array([np.array_equal(np.roll(b, -int(np.flatnonzero(b == a[0])[0])), a)
-                         for a, b in zip(shell.faces, before)])
+        after = np.asarray(shell.faces)
+        # fix_normals only reorders a triangle's corners: a triangle is flipped when the new order is not a rotation
+        same = np.zeros(len(after), bool)
+        for k in range(3):
+            same |= (after == np.roll(before, k, axis=1)).all(axis=1)
         flipped += int((~same).sum())
         inverted += int((~same).all())
-        faces[idx] = shell.faces
+        faces[idx] = used[after]
         closed.append(shell)
         boxes.append(shell.bounds)
 
