@@ -12,9 +12,10 @@ study made before keeps its exact arrays and numbers. The steps:
    duplicate triangles (the same three vertices, in either winding) are dropped and counted;
 3. shells: triangles joined across edges shared by exactly two triangles (a non-manifold edge, such as two tubes
    touching along a line, separates the shells that meet there);
-4. a shell whose every edge is shared by two of its own triangles, whose winding can be made consistent, and
-   that encloses volume, is closed: it is turned outward (trimesh.repair.fix_normals on that shell alone: whatever
-   the input winding) and bounds a solid; any other shell is an open sheet, a two-sided wall;
+4. a shell whose every edge is shared by two of its own triangles running opposite ways once its winding is made
+   consistent (flips propagated across its edges), and that encloses volume, is closed: it is turned so that its
+   signed volume is positive (whatever the input winding) and bounds a solid; a closed, orientable shell without
+   volume is flat (a sheet given with both its sides); any other shell is an open sheet, a two-sided wall;
 5. volume and centre of mass come from the closed shells only: their union through manifold3d where their
    bounding boxes overlap, else (or where the union fails, stated in the report) their sum.
 
@@ -110,34 +111,117 @@ def _shells(faces: np.ndarray, edge_id: np.ndarray, counts: np.ndarray) -> np.nd
     return connected_components(graph, directed=False)[1]
 
 
-def _union(shells: list, boxes: list) -> tuple[float, np.ndarray, str]:
-    """Volume, centre of mass and the method of the solid the closed shells bound."""
-    vols = np.array([s.volume for s in shells])
-    cms = np.array([s.center_mass for s in shells])
-    total = (float(vols.sum()), (vols[:, None] * cms).sum(axis=0) / vols.sum())
-    if len(shells) == 1:
+def _orient(vertices, faces, label, edge_id, counts, n_shells):
+    """Each shell wound consistently and outward, without a per-triangle Python loop: flip parities propagated
+    over a spanning forest of the manifold edges (a virtual root joins the shells), then each shell turned so that
+    its signed volume is positive. Returns (faces, flipped per triangle, closed per shell, turned per shell,
+    signed volume per shell, centre of mass per shell)."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import breadth_first_order
+
+    n = len(faces)
+    face_of = np.repeat(np.arange(n), 3)
+    d = faces[:, [0, 1, 1, 2, 2, 0]].reshape((-1, 2))
+    slots = np.flatnonzero(counts[edge_id] == 2)
+    slots = slots[np.argsort(edge_id[slots], kind="stable")]
+    sa, sb = slots[0::2], slots[1::2]
+    fa, fb = face_of[sa], face_of[sb]
+    differ = (d[sa, 0] == d[sb, 0]).astype(np.int8)  # the edge runs the same way in both: one of them must flip
+    firsts = np.searchsorted(label[np.argsort(label, kind="stable")], np.arange(n_shells))
+    first_face = np.argsort(label, kind="stable")[firsts]
+    root = n
+    rows = np.r_[fa, np.full(n_shells, root)]
+    cols = np.r_[fb, first_face]
+    graph = coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(n + 1, n + 1)).tocsr()
+    _, pred = breadth_first_order(graph, root, directed=False, return_predecessors=True)
+    pred = np.where(pred < 0, root, pred)
+    pred[root] = root
+    key_of = np.minimum(fa, fb).astype(np.int64) * (n + 1) + np.maximum(fa, fb)
+    order = np.argsort(key_of)
+    keys, rel = key_of[order], differ[order]
+    node = np.arange(n)
+    q = np.minimum(node, pred[:n]).astype(np.int64) * (n + 1) + np.maximum(node, pred[:n])
+    at = np.clip(np.searchsorted(keys, q), 0, max(len(keys) - 1, 0))
+    parity = np.zeros(n + 1, np.int8)
+    if len(keys):
+        parity[:n] = np.where((pred[:n] != root) & (keys[at] == q), rel[at], 0)
+    anc = pred.copy()
+    while (anc != root).any():  # pointer jumping: parity of the path to the root, log(depth) steps
+        parity ^= parity[anc]
+        anc = anc[anc]
+    flip = parity[:n].astype(bool)
+    out = faces.copy()
+    out[flip] = out[flip][:, ::-1]
+
+    # closed: every edge of a shell has exactly two of the shell's triangles on it, and they run opposite ways
+    d = out[:, [0, 1, 1, 2, 2, 0]].reshape((-1, 2))
+    edge_id = _edge_table(out)[0]  # a reversed triangle's corner slots hold other edges
+    k2 = edge_id.astype(np.int64) * n_shells + label[face_of]
+    order = np.argsort(k2, kind="stable")
+    k_sorted = k2[order]
+    head = np.r_[True, k_sorted[1:] != k_sorted[:-1]]
+    group_start = np.flatnonzero(head)
+    size = np.diff(np.r_[group_start, len(k2)])
+    closed = np.ones(n_shells, bool)
+    closed[label[face_of[order[group_start[size != 2]]]]] = False
+    two = group_start[size == 2]
+    a, b = order[two], order[two + 1]
+    closed[label[face_of[a[d[a, 0] != d[b, 1]]]]] = False  # the same way twice: not orientable
+
+    lo = vertices.min(axis=0)
+    t = vertices[out] - (lo + vertices.max(axis=0)) / 2.0  # about the box centre: less cancellation
+    v6 = np.einsum("ij,ij->i", t[:, 0], np.cross(t[:, 1], t[:, 2]))
+    volume = np.bincount(label, v6, minlength=n_shells) / 6.0
+    turn = closed & (volume < 0)
+    volume[turn] = -volume[turn]
+    out[turn[label]] = out[turn[label]][:, ::-1]
+    flip ^= turn[label]
+    sign = np.where(turn[label], -1.0, 1.0)
+    moment = np.stack([np.bincount(label, sign * v6 * t[:, :, k].sum(axis=1), minlength=n_shells) for k in range(3)],
+                      axis=1) / 24.0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cm = moment / volume[:, None] + (lo + vertices.max(axis=0)) / 2.0
+    return out, flip, closed, turn, volume, cm
+
+
+def _overlapping(lo: np.ndarray, hi: np.ndarray) -> bool:
+    """Whether any two of these bounding boxes (k, 3) overlap (in blocks: k^2 comparisons without k^2 memory)."""
+    for i in range(0, len(lo), 1000):
+        hit = (lo[i:i + 1000, None, :] <= hi[None, :, :]).all(axis=2) & (lo[None, :, :] <= hi[i:i + 1000, None, :]).all(axis=2)
+        rows, cols = np.nonzero(hit)
+        if ((rows + i) != cols).any():
+            return True
+    return False
+
+
+def _union(vertices, faces, label, solids, volume, cm, lo, hi) -> tuple[float, np.ndarray, str]:
+    """Volume, centre of mass and the method of the solid that the closed shells `solids` bound."""
+    vols = volume[solids]
+    total = (float(vols.sum()), (vols[:, None] * cm[solids]).sum(axis=0) / vols.sum())
+    if len(solids) == 1:
         return total[0], total[1], "one closed shell"
-    overlap = any(np.all(boxes[i][0] <= boxes[j][1]) and np.all(boxes[j][0] <= boxes[i][1])
-                  for i in range(len(boxes)) for j in range(i + 1, len(boxes)))
-    if not overlap:
-        return total[0], total[1], f"sum of {len(shells)} disjoint closed shells"
+    if not _overlapping(lo[solids], hi[solids]):
+        return total[0], total[1], f"sum of {len(solids)} disjoint closed shells"
     try:
         import manifold3d
         import trimesh
 
-        parts = [manifold3d.Manifold(manifold3d.Mesh(vert_properties=np.asarray(s.vertices, np.float32),
-                                                     tri_verts=np.asarray(s.faces, np.uint32))) for s in shells]
+        parts = []
+        for s in solids:
+            used, local = np.unique(faces[label == s], return_inverse=True)
+            parts.append(manifold3d.Manifold(manifold3d.Mesh(vert_properties=np.asarray(vertices[used], np.float32),
+                                                             tri_verts=np.asarray(local.reshape((-1, 3)), np.uint32))))
         bad = [p.status() for p in parts if p.status() != manifold3d.Error.NoError]
         if bad:
             raise ValueError(str(bad[0]))
         u = manifold3d.Manifold.batch_boolean(parts, manifold3d.OpType.Add)
-        out = u.to_mesh()
-        um = trimesh.Trimesh(np.asarray(out.vert_properties[:, :3], float), np.asarray(out.tri_verts, np.int64),
+        m = u.to_mesh()
+        um = trimesh.Trimesh(np.asarray(m.vert_properties[:, :3], float), np.asarray(m.tri_verts, np.int64),
                              process=False)
         return float(u.volume()), np.asarray(um.center_mass, float), \
-            f"union of {len(shells)} overlapping closed shells (manifold3d)"
+            f"union of {len(solids)} closed shells, some overlapping (manifold3d)"
     except Exception as exc:  # manifold3d refuses some inputs (self-intersecting shells): say so, keep the sum
-        return total[0], total[1], (f"sum of {len(shells)} closed shells whose bounding boxes overlap: the union "
+        return total[0], total[1], (f"sum of {len(solids)} closed shells whose bounding boxes overlap: the union "
                                     f"failed ({exc}), overlaps are counted twice")
 
 
@@ -170,51 +254,30 @@ def intake(mesh, name: str = "mesh"):
 
     edge_id, counts = _edge_table(faces)
     label = _shells(faces, edge_id, counts)
-    two_sided = np.zeros(len(faces), np.int8)
-    closed, boxes, inverted, flipped = [], [], 0, 0
     n_shells = int(label.max()) + 1
-    members = np.argsort(label, kind="stable")  # the triangles of shell s: members[starts[s]:starts[s + 1]]
-    starts = np.searchsorted(label[members], np.arange(n_shells + 1))
+    oriented, flip, closed_topo, turned, volume, cm = _orient(vertices, faces, label, edge_id, counts, n_shells)
     box_volume = float(np.prod(hi - lo))
-    for s in range(n_shells):
-        idx = members[starts[s]:starts[s + 1]]
-        sub_faces = faces[idx]
-        own = np.unique(np.sort(sub_faces[:, [0, 1, 1, 2, 2, 0]].reshape((-1, 2)), axis=1), axis=0,
-                        return_counts=True)[1]
-        used, local = np.unique(sub_faces, return_inverse=True)  # the shell's own vertices only: O(shell) work
-        shell = trimesh.Trimesh(vertices[used], local.reshape((-1, 3)), process=False)
-        is_closed = bool((own == 2).all())
-        if is_closed:
-            before = shell.faces.copy()
-            trimesh.repair.fix_normals(shell, multibody=False)
-            is_closed = shell.is_winding_consistent
-        if not is_closed:
-            two_sided[idx] = SHEET
-            continue
-        if not shell.volume > ZERO_VOLUME_REL * box_volume:
-            # closed, consistently wound, no volume: a flat shell, a sheet given with both its sides
-            # (a panel exported as a squashed box); each side faces its own way already
-            two_sided[idx] = FLAT
-            faces[idx] = used[shell.faces]
-            continue
-        after = np.asarray(shell.faces)
-        # fix_normals only reorders a triangle's corners: a triangle is flipped when the new order is not a rotation
-        same = np.zeros(len(after), bool)
-        for k in range(3):
-            same |= (after == np.roll(before, k, axis=1)).all(axis=1)
-        flipped += int((~same).sum())
-        inverted += int((~same).all())
-        faces[idx] = used[after]
-        closed.append(shell)
-        boxes.append(shell.bounds)
+    solid = closed_topo & (volume > ZERO_VOLUME_REL * box_volume)
+    flat = closed_topo & ~solid  # closed, orientable, no volume: a sheet given with both its sides
+    two_sided = np.where(solid[label], 0, np.where(flat[label], FLAT, SHEET)).astype(np.int8)
+    sheet = two_sided == SHEET
+    faces = np.where(sheet[:, None], faces, oriented)  # a sheet's triangles as they came (their side is moot)
+    flip &= ~sheet
+    flipped, inverted = int(flip.sum()), int((turned & solid).sum())
+    solids = np.flatnonzero(solid)
+    tri_lo, tri_hi = vertices[faces].min(axis=1), vertices[faces].max(axis=1)
+    shell_lo = np.full((n_shells, 3), np.inf)
+    shell_hi = np.full((n_shells, 3), -np.inf)
+    np.minimum.at(shell_lo, label, tri_lo)
+    np.maximum.at(shell_hi, label, tri_hi)
 
     out = trimesh.Trimesh(vertices, faces, process=False)
     out.remove_unreferenced_vertices()
     sheet_area = float(out.area_faces[two_sided == SHEET].sum())
     flat_area = float(out.area_faces[two_sided == FLAT].sum())
     edge_id, counts = _edge_table(np.asarray(out.faces))
-    if closed:
-        volume, cm, method = _union(closed, boxes)
+    if len(solids):
+        volume, cm, method = _union(vertices, faces, label, solids, volume, cm, shell_lo, shell_hi)
     else:
         volume, cm, method = 0.0, np.asarray(out.centroid, float), "no closed shell: no volume"
         if sheet_area + flat_area > 0:
@@ -224,7 +287,7 @@ def intake(mesh, name: str = "mesh"):
         "triangles_read": int(len(mesh.faces)), "triangles": int(len(out.faces)),
         "merge_tolerance_m": tol, "vertices": int(len(out.vertices)),
         "degenerate_removed": int(degenerate.sum()), "duplicates_removed": int(duplicate.sum()),
-        "shells": n_shells, "closed_shells": len(closed),
+        "shells": n_shells, "closed_shells": len(solids),
         "open_shells": int(len(np.unique(label[two_sided == SHEET]))),
         "open_edges": int((counts == 1).sum()), "non_manifold_edges": int((counts > 2).sum()),
         "triangles_flipped": flipped, "shells_turned_outward": inverted,
