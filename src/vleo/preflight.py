@@ -423,7 +423,7 @@ def add_units(parser, **kw):
     """--units auto|m|cm|mm of every command that reads a body mesh (vleo.geometry.mesh_checks.resolve_units)."""
     return add_choice(parser, "--units", choices=("auto", "m", "cm", "mm"), default="m",
                       help="unit of the mesh file: m (default), cm, mm, or auto (metres when 0.01-50 m across, "
-                           "else the first of mm, cm that makes it so; a guess other than m is warned)", **kw)
+                           "else mm when that makes it so, warned)", **kw)
 
 
 def option_name(action) -> str:

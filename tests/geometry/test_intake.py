@@ -175,3 +175,14 @@ def test_flat_shell_and_sheet_give_the_same_plate(atm):
     assert abs(panel_loads(squashed, atm, SURFACE).drag_N - ref) <= 1e-6 * ref
     res = run_dsmc(squashed, atm, SURFACE, 100_000, seed=4, threads=2, batches=16)
     assert res.leaked_particles == 0 and abs(res.drag_N - ref) < N_SIGMA * res.drag_stderr_N
+
+
+def test_units_auto_reads_metres_or_millimetres():
+    from vleo.geometry.mesh_checks import detect_units, in_metres, resolve_units
+
+    assert [detect_units(e) for e in (0.3, 49.0, 300.0, 3000.0, 0.001, 1e6)] == ["m", "m", "mm", "mm", "m", "m"]
+    warnings = []
+    v = np.array([[0.0, 0.0, 0.0], [500.0, 200.0, 200.0]])
+    assert resolve_units(v, "auto", "mesh 'x.stl'", warnings) == "mm" and "read as mm" in warnings[0]
+    assert resolve_units(v, "m", "mesh 'x.stl'", warnings) == "m" and len(warnings) == 1  # given: no guess
+    assert np.array_equal(in_metres(v, "mm")[1], [0.5, 0.2, 0.2]) and np.array_equal(in_metres(v, "cm")[1], [5, 2, 2])

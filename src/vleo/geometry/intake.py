@@ -91,9 +91,21 @@ def _merge(corners: np.ndarray, tol: float) -> tuple[np.ndarray, np.ndarray]:
 
 def _edge_table(faces: np.ndarray):
     """Per directed face edge (3F): its unique-edge id, and per unique edge the number of triangles on it."""
-    edges = np.sort(faces[:, [0, 1, 1, 2, 2, 0]].reshape((-1, 2)), axis=1)
-    _, inverse, counts = np.unique(edges, axis=0, return_inverse=True, return_counts=True)
+    edges = np.sort(faces[:, [0, 1, 1, 2, 2, 0]].reshape((-1, 2)), axis=1).astype(np.int64)
+    key = edges[:, 0] * (int(faces.max()) + 1) + edges[:, 1]  # one integer per edge: a 1D sort, not rows
+    _, inverse, counts = np.unique(key, return_inverse=True, return_counts=True)
     return inverse.reshape(-1), counts
+
+
+def _first_of_rows(rows: np.ndarray) -> np.ndarray:
+    """Index of the first occurrence of each distinct row of an (n, 3) integer array."""
+    order = np.lexsort((rows[:, 2], rows[:, 1], rows[:, 0]))
+    r = rows[order]
+    head = np.r_[True, (r[1:] != r[:-1]).any(axis=1)]
+    group = np.cumsum(head) - 1
+    first = np.full(int(group[-1]) + 1 if len(group) else 0, len(rows), np.int64)
+    np.minimum.at(first, group, order)
+    return first
 
 
 def _shells(faces: np.ndarray, edge_id: np.ndarray, counts: np.ndarray) -> np.ndarray:
@@ -243,7 +255,7 @@ def intake(mesh, name: str = "mesh"):
     repeated = (faces[:, 0] == faces[:, 1]) | (faces[:, 1] == faces[:, 2]) | (faces[:, 0] == faces[:, 2])
     degenerate = repeated | ~(area > DEGENERATE_REL_AREA * diag**2)
     keep = ~degenerate
-    _, first = np.unique(np.sort(faces, axis=1), axis=0, return_index=True)
+    first = _first_of_rows(np.sort(faces, axis=1))
     duplicate = np.ones(n_read, bool)
     duplicate[first] = False
     duplicate &= keep

@@ -74,13 +74,11 @@ UNIT_DIVISORS = {"m": 1.0, "cm": 100.0, "mm": 1000.0}  # file units per metre (d
 
 def detect_units(extent: float) -> str:
     """The unit of a file whose largest extent is `extent` (file units): metres when that is a plausible
-    satellite size (PLAUSIBLE_EXTENT_M), else the first of mm, cm that makes it one, else metres."""
+    satellite size (PLAUSIBLE_EXTENT_M), else millimetres when that makes it one, else metres. Centimetres are
+    never guessed: every size plausible in cm is plausible in m or mm too (give --units cm)."""
     lo, hi = PLAUSIBLE_EXTENT_M
-    if lo <= extent <= hi:
-        return "m"
-    for unit in ("mm", "cm"):
-        if lo <= extent / UNIT_DIVISORS[unit] <= hi:
-            return unit
+    if not lo <= extent <= hi and lo <= extent / UNIT_DIVISORS["mm"] <= hi:
+        return "mm"
     return "m"
 
 
