@@ -267,7 +267,7 @@ def intake(mesh, name: str = "mesh"):
     edge_id, counts = _edge_table(faces)
     label = _shells(faces, edge_id, counts)
     n_shells = int(label.max()) + 1
-    oriented, flip, closed_topo, turned, volume, cm = _orient(vertices, faces, label, edge_id, counts, n_shells)
+    oriented, flip, closed_topo, _, volume, cm = _orient(vertices, faces, label, edge_id, counts, n_shells)
     box_volume = float(np.prod(hi - lo))
     solid = closed_topo & (volume > ZERO_VOLUME_REL * box_volume)
     flat = closed_topo & ~solid  # closed, orientable, no volume: a sheet given with both its sides
@@ -275,7 +275,10 @@ def intake(mesh, name: str = "mesh"):
     sheet = two_sided == SHEET
     faces = np.where(sheet[:, None], faces, oriented)  # a sheet's triangles as they came (their side is moot)
     flip &= ~sheet
-    flipped, inverted = int(flip.sum()), int((turned & solid).sum())
+    # a shell came inside out when most of its triangles had to be flipped (`turned` follows the search's first
+    # triangle, an arbitrary one)
+    inside_out = 2 * np.bincount(label, flip, minlength=n_shells) > np.bincount(label, minlength=n_shells)
+    flipped, inverted = int(flip.sum()), int((inside_out & (solid | flat)).sum())
     solids = np.flatnonzero(solid)
     tri_lo, tri_hi = vertices[faces].min(axis=1), vertices[faces].max(axis=1)
     shell_lo = np.full((n_shells, 3), np.inf)
