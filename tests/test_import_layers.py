@@ -26,10 +26,11 @@ LAYERS = (
     ("vleo.dsmc",),
     ("vleo.aero",),
     ("vleo.orbit",),
+    ("vleo.uncertainty",),
     ("vleo.study",),
     ("vleo.plots",),
     ("vleo.runtime",),
-    ("vleo.preflight", "vleo.commands"),
+    ("vleo.preflight", "vleo.first_run", "vleo.commands"),
     ("vleo.cli", "vleo.__main__"),
 )
 DRAWING = ("matplotlib", "mpl_toolkits")
