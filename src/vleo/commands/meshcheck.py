@@ -7,11 +7,8 @@ import json
 import sys
 from pathlib import Path
 
-import numpy as np
-
 from vleo import preflight as pf
 from vleo.errors import VleoInputError
-from vleo.geometry.intake import MERGE_REL
 
 COMMAND = "mesh-check"  # `vleo mesh check` is this command (vleo.cli maps the two words onto it)
 REPAIR_SUFFIXES = (".stl", ".obj", ".ply")
@@ -62,6 +59,8 @@ def likely_units(extent: float) -> str:
 def _raw_facts(raw) -> dict:
     """What the file's triangles describe before any cleaning: their area (a triangle given twice counted once)
     and, when they form closed consistently wound shells, the volume they enclose."""
+    import numpy as np  # numpy (and the intake) only in a run, not at `vleo --help`
+
     faces = np.asarray(raw.faces)
     corners = np.asarray(raw.vertices, float)[faces].reshape((-1, 3))
     _, ids = np.unique(corners, axis=0, return_inverse=True)  # corners at the same point: one vertex
@@ -76,6 +75,8 @@ def _raw_facts(raw) -> dict:
 
 def report_of(path, units: str = "m") -> tuple[dict, object]:
     """(report, cleaned mesh) of the mesh file `path` read in `units` (auto|m|cm|mm); lengths in metres."""
+    import numpy as np  # numpy (and the intake) only in a run, not at `vleo --help`
+
     from vleo.geometry.flow_facts import projected_area
     from vleo.geometry.intake import intake
     from vleo.geometry.mesh_checks import in_metres, resolve_units
@@ -116,6 +117,8 @@ def report_of(path, units: str = "m") -> tuple[dict, object]:
 
 
 def _print(rep) -> None:
+    from vleo.geometry.intake import MERGE_REL
+
     lines = [
         f"{rep['file']}: {rep['triangles_read']} triangles read, {rep['triangles']} kept "
         f"({rep['duplicates_removed']} duplicates, {rep['degenerate_removed']} degenerate removed; vertices merged "
