@@ -43,6 +43,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv=None) -> int:
     parser = build_parser()
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv[:2] == ["mesh", "check"]:  # `vleo mesh check MESH`: the command mesh-check (vleo.commands.meshcheck)
+        argv = ["mesh-check"] + argv[2:]
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):
         parser.print_help()
@@ -54,7 +57,8 @@ def main(argv=None) -> int:
         preflight.check_parsed(sub, args)  # every option's declared limits, before the command runs
         return int(args.func(args) or 0)
     except VleoInputError as exc:
-        print(f"vleo {args.command}: error: {plain_message(exc)}", file=sys.stderr)
+        name = "mesh check" if args.command == "mesh-check" else args.command
+        print(f"vleo {name}: error: {plain_message(exc)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt as exc:
         signum = getattr(exc, "signum", signal.SIGINT)

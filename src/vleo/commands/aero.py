@@ -66,7 +66,9 @@ def add_panel_options(p) -> None:
 
 def add_parser(sub):
     p = sub.add_parser("aero", help="attitude database (forces, moments, coefficients) from the exact panel model")
-    pf.add_input(p, "mesh", help="closed triangle mesh in metres (STL, OBJ, PLY), nose at x = 0, flow along +x")
+    pf.add_input(p, "mesh", help="triangle mesh (STL, OBJ, PLY; closed shells and open sheets, vleo mesh check), "
+                                 "nose at x = 0, flow along +x")
+    pf.add_units(p)
     from vleo.commands.dsmc import add_wall_options
 
     add_wall_options(p)
@@ -147,8 +149,8 @@ def run(args) -> int:
         from vleo.geometry.mesh_checks import check_size
         from vleo.geometry.mesh_io import load_mesh
 
-        mesh = load_mesh(args.mesh)  # the checks and messages of `vleo dsmc` (vleo.geometry.mesh_checks)
         size_warnings: list = []
+        mesh = load_mesh(args.mesh, args.units, size_warnings)  # the checks and messages of `vleo dsmc`
         check_size(mesh, f"mesh {args.mesh!r}", size_warnings)  # likely millimetres: warned as `vleo dsmc` warns
         am = AeroMesh.from_mesh(mesh)
         check_shading_points(len(am.areas), args.shading_samples, args.shading)
@@ -189,6 +191,9 @@ def run(args) -> int:
                       "chi, cos chi, 0), s = u x l; c_roll = M_x, c_pitch = M_z, c_yaw = M_y on q A_ref L_ref",
             "warnings": warnings, "vleo_version": __version__, "csv": out.name,
         }
+        from vleo.geometry.intake import add_mesh_record
+
+        add_mesh_record(meta, mesh, f"mesh {args.mesh!r}", "aero")
         staged = outputs.path("--out")
         df.to_csv(staged, index=False, float_format="%.10g")
         meta["wall_s"] = time.perf_counter() - t0

@@ -41,7 +41,9 @@ def wall_label(surface) -> str:
 
 def add_parser(sub):
     p = sub.add_parser("dsmc", help="free-molecular DSMC of a closed triangle mesh (drag, lift, Cd, fields)")
-    pf.add_input(p, "mesh", help="closed triangle mesh in metres (STL, OBJ, PLY), flow along +x")
+    pf.add_input(p, "mesh", help="triangle mesh (STL, OBJ, PLY; closed shells and open sheets, vleo mesh check), "
+                                 "flow along +x")
+    pf.add_units(p)
     add_wall_options(p)
     pf.add_number(p, "--particles", lo=1, hi=1e12, integer=True, required=True, help="test particles in total")
     pf.add_number(p, "--seed", lo=0, hi=2**64 - 1, integer=True, required=True, help="random seed")
@@ -142,8 +144,9 @@ def run(args) -> int:
     from vleo.dsmc.api import SORTED_FIRST_MIN_TRIANGLES
     from vleo.dsmc.memory import check_memory
     from vleo.first_run import DSMC_ENTRY_POINTS, DSMC_LARGE_MESH_ENTRY_POINTS, notice_if_cold
+    from vleo.geometry.intake import add_mesh_record
     from vleo.geometry.mesh_checks import check_size
-    from vleo.geometry.mesh_io import read_dsmc_mesh
+    from vleo.geometry.mesh_io import load_mesh, read_dsmc_mesh
     from vleo.physics.atmosphere import Atmosphere
 
     check_options(args)
@@ -163,7 +166,10 @@ def run(args) -> int:
             except VleoInputError as exc:
                 raise VleoInputError(f"--species: {exc}") from None
         field = _field_spec(args) if args.field_out else None
-        mesh = read_dsmc_mesh(args.mesh)  # a binary STL without trimesh (the same arrays as trimesh's reader)
+        if args.units == "m":
+            mesh = read_dsmc_mesh(args.mesh)  # a binary STL without trimesh (the same arrays as trimesh's reader)
+        else:
+            mesh = load_mesh(args.mesh, args.units, warnings)
         check_size(mesh, f"mesh {args.mesh!r}", warnings)
         check_memory(len(mesh.faces), f"mesh {args.mesh!r}")
         progress = sys.stderr.isatty() and not args.no_progress
@@ -176,6 +182,7 @@ def run(args) -> int:
                        variance_reduction=args.variance_reduction)
         out = res.to_dict()
         out["mesh"] = str(Path(args.mesh))
+        add_mesh_record(out, mesh, f"mesh {args.mesh!r}", "dsmc")
         if args.surface_out:
             res.surface.write(outputs.path("--surface-out"))
             out["surface_out"] = args.surface_out

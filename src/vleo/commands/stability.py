@@ -19,7 +19,9 @@ CG_OFFSET_LIMIT_PCT = 100.0  # a CG within one body length of the volume centroi
 def add_parser(sub):
     p = sub.add_parser("stability", help="static pitch/yaw stability about the CG: C_m_alpha, C_n_beta, "
                                          "neutral point, static margin, stiffness, trims, roll moment")
-    pf.add_input(p, "mesh", help="closed triangle mesh in metres (STL, OBJ, PLY), nose at x = 0, flow along +x")
+    pf.add_input(p, "mesh", help="triangle mesh (STL, OBJ, PLY; closed shells and open sheets, vleo mesh check), "
+                                 "nose at x = 0, flow along +x")
+    pf.add_units(p)
     pf.add_number(p, "--alpha-t", lo=0.0, hi=1.0, required=True, help="energy accommodation alpha_T")
     pf.add_number(p, "--g", lo=0.0, hi=1.0, required=True, help="diffuse fraction g (PICLas MomentumACC)")
     pf.add_checked(p, "--cg", spec=pf.POINT, default=None, help="centre of mass x,y,z in m (default: volume centroid)")
@@ -78,8 +80,8 @@ def run(args) -> int:
         from vleo.geometry.mesh_checks import check_size
         from vleo.geometry.mesh_io import load_mesh
 
-        mesh = load_mesh(args.mesh)  # the checks and messages of `vleo dsmc` (vleo.geometry.mesh_checks)
         size_warnings: list = []
+        mesh = load_mesh(args.mesh, args.units, size_warnings)  # the checks and messages of `vleo dsmc`
         check_size(mesh, f"mesh {args.mesh!r}", size_warnings)  # likely millimetres: warned as `vleo dsmc` warns
         am = AeroMesh.from_mesh(mesh)
         import warnings as _w
@@ -105,6 +107,9 @@ def run(args) -> int:
                    "sign_convention": "vleo.physics.frames; cm_alpha = dC_pitch/dchi, cn_beta = -dC_yaw/dbeta per "
                                       "rad, positive = restoring (stable); static margin = (neutral point - CG) / L",
                    "warnings": warnings, "vleo_version": __version__, "wall_s": time.perf_counter() - t0}
+        from vleo.geometry.intake import add_mesh_record
+
+        add_mesh_record(summary, mesh, f"mesh {args.mesh!r}", "stability")
         write_json(staged, summary)
     print(f"{Path(args.mesh).name}: {st.verdict}; C_m_alpha {st.cm_alpha_per_rad:+.4g}/rad, C_n_beta "
           f"{st.cn_beta_per_rad:+.4g}/rad, neutral point x = {st.cp_x_m:.{_digits(st)}g} m, static margin "
