@@ -40,7 +40,7 @@ def wall_label(surface) -> str:
 
 
 def add_parser(sub):
-    p = sub.add_parser("dsmc", help="free-molecular DSMC of a closed triangle mesh (drag, lift, Cd, fields)")
+    p = sub.add_parser("dsmc", help="free-molecular DSMC of a triangle mesh: solids and two-sided sheets (drag, lift, Cd, fields)")
     pf.add_input(p, "mesh", help="triangle mesh (STL, OBJ, PLY; closed shells and open sheets, vleo mesh check), "
                                  "flow along +x")
     pf.add_units(p)
