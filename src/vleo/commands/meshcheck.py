@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import json
 import sys
-from pathlib import Path
 
 from vleo import preflight as pf
 from vleo.errors import VleoInputError
@@ -29,20 +28,9 @@ def add_parser(sub):
 
 
 def _read_raw(path):
-    import trimesh
+    from vleo.geometry.mesh_io import read_mesh_file  # trimesh: only in a run, not at `vleo --help`
 
-    path = Path(path)
-    if not path.is_file():
-        raise VleoInputError(f"MESH {str(path)!r} does not exist")
-    try:
-        mesh = trimesh.load_mesh(path, process=False)
-        if isinstance(mesh, trimesh.Scene):
-            mesh = mesh.to_mesh()
-    except Exception as exc:  # trimesh raises many types for unreadable files
-        raise VleoInputError(f"MESH {str(path)!r}: cannot read the mesh ({exc})") from None
-    if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
-        raise VleoInputError(f"MESH {str(path)!r}: no triangles could be read")
-    return mesh
+    return read_mesh_file(path)
 
 
 def likely_units(extent: float) -> str:

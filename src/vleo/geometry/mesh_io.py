@@ -21,11 +21,10 @@ if TYPE_CHECKING:  # trimesh is imported where a function needs it: the DSMC's o
     import trimesh
 
 
-def load_mesh(path, units: str = "m", warnings: list | None = None) -> trimesh.Trimesh:
-    """Read a mesh file (STL, OBJ, PLY, ...) in metres: a closed outward shell as it is, anything else (open sheets,
-    several shells, duplicates, any winding) through vleo.geometry.intake (`accept_body`). `units`: the file's unit
-    (auto|m|cm|mm, vleo.geometry.mesh_checks.resolve_units; auto's guess, when not metres, warned and kept in
-    `warnings`); the mesh is returned in metres, its unit in `metadata["vleo_units"]`."""
+def read_mesh_file(path) -> trimesh.Trimesh:
+    """The triangles of a mesh file (STL, OBJ, PLY, ... as trimesh reads them; a scene's meshes joined) as they
+    stand in the file, nothing merged or cleaned. VleoInputError naming the file when it is missing, unreadable or
+    holds no triangles (the messages of every command)."""
     import trimesh
 
     path = Path(path)
@@ -40,6 +39,16 @@ def load_mesh(path, units: str = "m", warnings: list | None = None) -> trimesh.T
     if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
         raise VleoInputError(f"no triangles could be read from {str(path)!r}: not an STL, OBJ or PLY mesh "
                              "(or an empty one)")
+    return mesh
+
+
+def load_mesh(path, units: str = "m", warnings: list | None = None) -> trimesh.Trimesh:
+    """Read a mesh file (STL, OBJ, PLY, ...) in metres: a closed outward shell as it is, anything else (open sheets,
+    several shells, duplicates, any winding) through vleo.geometry.intake (`accept_body`). `units`: the file's unit
+    (auto|m|cm|mm, vleo.geometry.mesh_checks.resolve_units; auto's guess, when not metres, warned and kept in
+    `warnings`); the mesh is returned in metres, its unit in `metadata["vleo_units"]`."""
+    path = Path(path)
+    mesh = read_mesh_file(path)
     unit = resolve_units(mesh.vertices, units, f"mesh {str(path)!r}", warnings)
     if unit != "m":
         mesh.vertices = in_metres(mesh.vertices, unit)
