@@ -67,7 +67,8 @@ def main():
     df, sens, samples = uncertainty_study(models, inputs, atm, mass_kg=4.0, start_km=350.0, start_date="2025-01-01",
                                           inclination_deg=0.0, reentry_km=120.0, n_samples=u["n_samples"],
                                           n_sobol=u["n_sobol"], n_bootstrap=u["n_bootstrap"],
-                                          confidence=u["confidence"], n_f107=u["n_f107"], seed=u["seed"])
+                                          confidence=u["confidence"], n_f107=u["n_f107"], seed=u["seed"],
+                                          meshes={r[0]: r[4] for r in rows})  # attitude factor: cost only
     uncertainty_markdown(df, inputs)
     sensitivity_markdown(sens)
     plot_lifetime_distributions(distribution_curves(df, samples), float(df["horizon_d"].iloc[0]), tmp / "d.png")

@@ -11,7 +11,8 @@ from vleo.uncertainty.sobol import sobol_indices
 from vleo.uncertainty.stats import censored_percentiles, p_outlives, percentile_interval
 
 ONLY_DENSITY = {"alpha_t": {"half_width": 0}, "g": {"half_width": 0}, "f107": {"low": 140, "high": 140},
-                "mass": {"rel_sigma": 0}, "start_km": {"half_width_km": 0}, "density_scale": {"sigma_ln": 0.15}}
+                "mass": {"rel_sigma": 0}, "start_km": {"half_width_km": 0}, "density_scale": {"sigma_ln": 0.15},
+                "attitude_deg": {"sigma_deg": 0}}
 
 
 def _toy_model(horizon_d=1e9):

@@ -40,7 +40,8 @@ def test_alpha_t_does_not_enter_a_specular_wall(panel):
     """At g = 0 (specular ring surface) alpha_T does not enter the drag: its Sobol indices vanish within their
     intervals, while the density scale's do not."""
     atm = Atmosphere.paper_350km()
-    inputs = from_config({"g": {"half_width": 0.0}, "f107": {"low": 140, "high": 140}})
+    inputs = from_config({"g": {"half_width": 0.0}, "f107": {"low": 140, "high": 140},
+                          "attitude_deg": {"sigma_deg": 0.0}})
     assert inputs.names == ("alpha_t", "density_scale", "mass", "start_km")
     fac = AccommodationFactor(panel, atm, (0.0, 0.0), inputs.surface_range("alpha_t", 0.0))
     h = np.linspace(120.0, 400.0, 1121)

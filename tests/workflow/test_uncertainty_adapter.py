@@ -58,7 +58,7 @@ def test_adapter_writes_every_output(tmp_path):
     df = pd.read_csv(out["csv"])
     sens = pd.read_csv(out["sens_csv"])
     assert list(df.columns) == COLUMNS and len(df) == 3
-    assert list(sens.columns) == SENS_COLUMNS and len(sens) == 3 * 6
+    assert list(sens.columns) == SENS_COLUMNS and len(sens) == 3 * 7
     for key in ("csv", "md", "sens_csv", "sens_md"):
         assert "inf" not in Path(out[key]).read_text().lower(), key
     for key in ("dist_png", "sobol_png"):

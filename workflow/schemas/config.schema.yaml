@@ -435,6 +435,12 @@ properties:
                 additionalProperties: false
                 properties:
                   half_width_km: {type: number, minimum: 0, maximum: 50, default: 5.0, description: "start altitude uniform within ± this (km) of the decay's first start altitude"}
+              attitude_deg:
+                type: object
+                default: {}
+                additionalProperties: false
+                properties:
+                  sigma_deg: {type: number, minimum: 0, maximum: 10, default: 2.0, description: "pointing error θ (pitch) half-normal with this σ (deg), cut at 15°, a typical small-satellite pointing budget; its drag factor C_D A(θ)/C_D A(0) is the panel model's (0: the aligned body)"}
   cll:
     type: object
     default: {}

@@ -34,7 +34,8 @@ df, sens, samples = uncertainty_study(
     models, inputs, atm, mass_kg=p.mass_kg, start_km=p.start_km, start_date=p.start_date,
     inclination_deg=p.inclination_deg, reentry_km=p.reentry_km, decay_df=pd.read_csv(i.decay), masses=p.masses,
     n_samples=u["n_samples"], n_sobol=u["n_sobol"], n_bootstrap=u["n_bootstrap"], confidence=u["confidence"],
-    n_f107=u["n_f107"], seed=u["seed"], wall_temperature_K=p.wall_temperature_K)
+    n_f107=u["n_f107"], seed=u["seed"], wall_temperature_K=p.wall_temperature_K,
+    meshes={body: stl for (body, _a, _g, _res, stl) in rows})
 with atomic_path(o.csv) as tmp:
     df.to_csv(tmp, index=False, float_format="%.9g")
 with atomic_path(o.md) as tmp:

@@ -33,10 +33,12 @@ def _anchor_row(decay_df, body, alpha_t, g, start_km):
 def uncertainty_study(models, inputs, atm, *, mass_kg: float, start_km: float, start_date: str,
                       inclination_deg: float, reentry_km: float, decay_df=None, masses: dict | None = None,
                       n_samples: int = 1024, n_sobol: int = 256, n_bootstrap: int = 200, confidence: float = 0.95,
-                      n_f107: int = 9, n_alpha: int = 7, seed: int = 0, wall_temperature_K: float = 300.0):
+                      n_f107: int = 9, n_alpha: int = 7, seed: int = 0, wall_temperature_K: float = 300.0,
+                      meshes: dict | None = None):
     """models: `decay_lifetimes.decay_models` [(body, alpha_t, g, DSMC-scaled panel model, meta)]; decay_df: the
     decay table (its moderate rows at `start_km` anchor each design; without one the frozen model stands alone,
-    anchor 1). Returns (lifetime DataFrame with COLUMNS, sensitivity DataFrame with SENS_COLUMNS,
+    anchor 1); meshes: {body: trimesh or mesh file} for the attitude factor where a model has no mesh of its own
+    (rebuilt from `decay_panels` states). Returns (lifetime DataFrame with COLUMNS, sensitivity DataFrame with SENS_COLUMNS,
     {(body, alpha_t, g): (lifetimes d, censored)} of the percentile sample)."""
     import pandas as pd
 
@@ -49,11 +51,13 @@ def uncertainty_study(models, inputs, atm, *, mass_kg: float, start_km: float, s
     horizon_d = HORIZON_YEARS * 365.25
     u = sobol_points(n_samples, len(names), seed) if names else np.full((int(n_samples), 0), 0.5)
     u_sobol = saltelli_points(names, n_sobol, seed) if names else None
+    theta_max = max([float(inputs.attitude_deg(p).max(initial=0.0)) for p in (u, u_sobol) if p is not None],
+                    default=0.0)  # the attitude factor's nodes cover every sampled pointing error
     rows, sens, samples = [], [], {}
     for body, alpha_t, g, model, meta in models:
         mass = body_mass(masses, body, mass_kg)
         lm = build_model(model, inputs, atm, alpha_t, g, start_km, start_date, inclination_deg, reentry_km,
-                         horizon_d, n_f107, n_alpha, wall_temperature_K)
+                         horizon_d, n_f107, n_alpha, wall_temperature_K, (meshes or {}).get(body), theta_max)
         frozen = float(lm.frozen_d(nominal_values(alpha_t, g, mass, start_km))[0])
         ref = _anchor_row(decay_df, body, alpha_t, g, start_km)
         decay_d = np.nan

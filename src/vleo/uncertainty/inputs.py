@@ -14,8 +14,10 @@ compares designs, not draws). Default ranges and where they come from:
   2015, Adv. Space Res. 56, 773; Bruinsma et al. 2017 DTM-2013 vs NRLMSISE-00 comparisons).
 * mass: normal, 2 % (1 sigma) of the study's mass (a bus's mass budget late in design).
 * start altitude: uniform +-5 km about the study's start altitude (injection dispersion).
-
-Attitude error is not an input yet: the decay's drag is the aligned body's (docs/uncertainty.md)."""
+* attitude error: the pointing error's magnitude theta half-normal with sigma 2 deg, a typical small-satellite
+  pointing budget (no cited source: set `attitude_deg.sigma_deg` to the mission's), cut at 15 deg (beyond it
+  the attitude control has failed, not erred). Pitch only: the flow is tilted in the body's x-z plane; for the
+  study's bodies of revolution about the flow axis the error's azimuth does not matter."""
 
 from __future__ import annotations
 
@@ -25,7 +27,7 @@ import numpy as np
 
 from vleo.errors import VleoInputError
 
-INPUT_NAMES = ("alpha_t", "g", "f107", "density_scale", "mass", "start_km")
+INPUT_NAMES = ("alpha_t", "g", "f107", "density_scale", "mass", "start_km", "attitude_deg")
 DEFAULT_INPUTS = {
     "alpha_t": {"half_width": 0.05},
     "g": {"half_width": 0.05},
@@ -33,7 +35,9 @@ DEFAULT_INPUTS = {
     "density_scale": {"sigma_ln": 0.15},
     "mass": {"rel_sigma": 0.02},
     "start_km": {"half_width_km": 5.0},
+    "attitude_deg": {"sigma_deg": 2.0},
 }
+ATTITUDE_CAP_DEG = 15.0  # sampled pointing errors are cut here (module docstring)
 # ISO 14222 levels (vleo.orbit.solar.CONSTANT_SCENARIOS): Ap as a function of F10.7 between them
 _ISO_F107 = (65.0, 140.0, 250.0)
 _ISO_AP = (0.0, 15.0, 45.0)
@@ -66,11 +70,24 @@ class Inputs:
         s = self.spec
         spread = {"alpha_t": s["alpha_t"]["half_width"], "g": s["g"]["half_width"],
                   "f107": s["f107"]["high"] - s["f107"]["low"], "density_scale": s["density_scale"]["sigma_ln"],
-                  "mass": s["mass"]["rel_sigma"], "start_km": s["start_km"]["half_width_km"]}
+                  "mass": s["mass"]["rel_sigma"], "start_km": s["start_km"]["half_width_km"],
+                  "attitude_deg": s["attitude_deg"]["sigma_deg"]}
         return tuple(n for n in INPUT_NAMES if spread[n] > 0)
 
     def f107_range(self) -> tuple[float, float]:
         return float(self.spec["f107"]["low"]), float(self.spec["f107"]["high"])
+
+    def attitude_deg(self, u: np.ndarray) -> np.ndarray:
+        """Pointing error theta (deg) at unit-cube points u: half-normal sigma |z|, cut at ATTITUDE_CAP_DEG;
+        0 when the input is inactive."""
+        from scipy.stats import norm
+
+        u = np.atleast_2d(np.asarray(u, float))
+        if "attitude_deg" not in self.names:
+            return np.zeros(len(u))
+        col = u[:, self.names.index("attitude_deg")]
+        theta = float(self.spec["attitude_deg"]["sigma_deg"]) * norm.ppf(0.5 * (1.0 + col))
+        return np.minimum(theta, ATTITUDE_CAP_DEG)
 
     def surface_range(self, name: str, nominal: float) -> tuple[float, float]:
         hw = float(self.spec[name]["half_width"])
@@ -99,6 +116,7 @@ class Inputs:
         out["mass"] = mass_kg * (1.0 + float(s["mass"]["rel_sigma"]) * z["mass"])
         hw = float(s["start_km"]["half_width_km"])
         out["start_km"] = uniform("start_km", start_km - hw, start_km + hw, start_km)
+        out["attitude_deg"] = self.attitude_deg(u)
         if np.any(out["mass"] <= 0):
             raise VleoInputError(f"uncertainty.inputs.mass.rel_sigma = {s['mass']['rel_sigma']!r} gives masses <= 0")
         return out
@@ -122,4 +140,7 @@ def from_config(cfg: dict | None) -> Inputs:
         raise VleoInputError(f"uncertainty.inputs.f107: need 60 <= low <= high <= 400 sfu, got low {lo!r}, high {hi!r}")
     if spec["mass"]["rel_sigma"] >= 0.2:
         raise VleoInputError(f"uncertainty.inputs.mass.rel_sigma must be < 0.2, got {spec['mass']['rel_sigma']!r}")
+    if spec["attitude_deg"]["sigma_deg"] > 10.0:
+        raise VleoInputError(f"uncertainty.inputs.attitude_deg.sigma_deg must be <= 10 (deg), "
+                             f"got {spec['attitude_deg']['sigma_deg']!r}")
     return Inputs(spec)

@@ -14,7 +14,11 @@ The decay obeys da/dt = -sqrt(mu a) rho C_D A / m (`vleo.orbit.decay`). With the
 * alpha_T and g change the panel model: C_D at the study free stream is exactly linear in g (the Maxwell wall
   is diffuse with probability g, else specular), and the diffuse part is smooth in alpha_T, tabulated at
   Chebyshev nodes (wall tables at one free stream, ~10 ms each). The factor f is applied at every altitude:
-  the altitude shape of C_D A is the nominal surface's (an approximation, docs/uncertainty.md).
+  the altitude shape of C_D A is the nominal surface's (an approximation, docs/uncertainty.md);
+* the attitude error theta (pitch) changes the incidences: f_att(theta) = C_D A(theta) / C_D A(0) of the same
+  panel model at the nominal surface and the study free stream, evaluated exactly at Chebyshev nodes of
+  [0, theta_max] and interpolated. It multiplies f (m / (s f f_att)) at every altitude, the same approximation
+  as alpha_T's, and neglects the cross-effect of attitude and accommodation.
 
 The frozen profile is the orbit mean at the start epoch. The time-resolved decay (season, cycle) differs from it
 by a factor, so each design's model is anchored to its own decay lifetime at the nominal inputs
@@ -91,6 +95,73 @@ class AccommodationFactor:
         return self.cd(alpha_t, g) / self.c_nominal
 
 
+def _pitched(theta_deg: float):
+    t = np.radians(float(theta_deg))
+    return np.array([np.cos(t), 0.0, np.sin(t)])  # flow direction in the body frame, tilted in x-z (pitch)
+
+
+def pitched_panel(aero_mesh, theta_deg: float, shading_samples: int = 1):
+    """The panel model (`AeroPanel.from_state`, no wall yet) of `aero_mesh` (vleo.aero.loads.AeroMesh) with the
+    flow tilted by theta_deg in the body's x-z plane: the incidence classes of AeroPanel at that flow direction,
+    first-hit shading on a non-convex mesh as AeroPanel's."""
+    from vleo.aero.shading import lit_panels
+    from vleo.orbit.aero_drag import AeroPanel
+
+    u = _pitched(theta_deg)
+    gamma = -(aero_mesh.normals @ u)
+    lit = np.ones(len(aero_mesh.areas))
+    if not aero_mesh.convex:
+        front = np.nonzero(gamma > 0.0)[0]
+        frac, _ = lit_panels(aero_mesh.samples(int(shading_samples)), u, front, aero_mesh.intersector)
+        lit[front] = frac
+    _, first, inverse = np.unique(np.round(gamma, 12), return_index=True, return_inverse=True)
+    state = {"gamma": gamma[first], "area": np.bincount(inverse.ravel(), aero_mesh.areas * lit),
+             "convex": np.array(bool(aero_mesh.convex))}
+    return AeroPanel.from_state(state, None)
+
+
+@dataclass
+class AttitudeFactor:
+    """f_att(theta) = C_D A(theta) / C_D A(0) of one body's panel model at surface (alpha_t, g) and the study
+    free stream `atm`, theta the pitch error (deg): exact at `n_nodes` Chebyshev nodes of [0, theta_max_deg],
+    a barycentric interpolant between them (f_att(0) = 1 exactly: 0 is a node)."""
+
+    aero_mesh: object  # vleo.aero.loads.AeroMesh
+    atm: object
+    surface: tuple  # (alpha_t, g)
+    theta_max_deg: float
+    wall_temperature_K: float = 300.0
+    n_nodes: int = 7
+    shading_samples: int = 1
+    _interp: object = field(default=None, init=False, repr=False)
+
+    def cda(self, theta_deg: float) -> float:
+        """Panel C_D A (m^2) at pitch theta_deg, evaluated directly (no interpolation)."""
+        panel = pitched_panel(self.aero_mesh, theta_deg, self.shading_samples)
+        a, g = self.surface
+        dens = dict(zip(self.atm.species, self.atm.number_densities, strict=True))
+        drag = sum(dens[s] * panel.drag_N(_species_table(s, a, g, self.wall_temperature_K, self.atm))
+                   for s in self.atm.species)
+        return drag / self.atm.dynamic_pressure_Pa
+
+    def __post_init__(self):
+        from scipy.interpolate import BarycentricInterpolator
+
+        self.c_aligned = self.cda(0.0)
+        hi = float(self.theta_max_deg)
+        if hi > 0.0:
+            nodes = _cheb(self.n_nodes, 0.0, hi)
+            vals = [1.0] + [self.cda(t) / self.c_aligned for t in nodes[1:]]
+            self._interp = BarycentricInterpolator(nodes, vals)
+        else:
+            self._interp = lambda t: np.ones(np.shape(t))
+
+    def __call__(self, theta_deg):
+        theta = np.asarray(theta_deg, float)
+        out = np.asarray(self._interp(theta), float)
+        return np.where(theta == 0.0, 1.0, out)
+
+
 def frozen_profile(model, f107: float, start_date: str, inclination_deg: float, reentry_km: float,
                    top_km: float) -> tuple[np.ndarray, np.ndarray]:
     """(altitudes km, G s/kg): the cumulative integral of da / (sqrt(mu a) rho C_D A) from re-entry up, in the
@@ -123,12 +194,14 @@ def frozen_profile(model, f107: float, start_date: str, inclination_deg: float, 
 @dataclass
 class LifetimeModel:
     """One design's lifetime as a function of the inputs (module docstring). `profiles`: [(f107, altitudes,
-    G)] in ascending f107; `factor`: AccommodationFactor; `anchor`: decay / frozen at the nominal inputs."""
+    G)] in ascending f107; `factor`: AccommodationFactor; `anchor`: decay / frozen at the nominal inputs;
+    `attitude`: AttitudeFactor (None: the aligned body's drag whatever the sampled attitude)."""
 
     profiles: list
     factor: object
     horizon_d: float
     anchor: float = 1.0
+    attitude: object = None
 
     def _g(self, f107, h0):
         """G at each sample's (f107, h0): linear in altitude on the fine grid, and ln G a cubic Lagrange
@@ -154,7 +227,10 @@ class LifetimeModel:
     def frozen_d(self, v: dict) -> np.ndarray:
         """Lifetime (days) of the frozen model, without the anchor or the horizon."""
         h0 = np.atleast_1d(np.asarray(v["start_km"], float))
-        beta = np.asarray(v["mass"]) / (np.asarray(v["density_scale"]) * self.factor(v["alpha_t"], v["g"]))
+        f = self.factor(v["alpha_t"], v["g"])
+        if self.attitude is not None and "attitude_deg" in v:
+            f = f * self.attitude(v["attitude_deg"])
+        beta = np.asarray(v["mass"]) / (np.asarray(v["density_scale"]) * f)
         return beta * self._g(v["f107"], h0) / 86400.0
 
     def lifetime_d(self, v: dict) -> tuple[np.ndarray, np.ndarray]:
@@ -166,10 +242,12 @@ class LifetimeModel:
 
 def build_model(model, inputs, atm, alpha_t: float, g: float, start_km: float, start_date: str,
                 inclination_deg: float, reentry_km: float, horizon_d: float, n_f107: int = 9, n_alpha: int = 7,
-                wall_temperature_K: float = 300.0) -> LifetimeModel:
+                wall_temperature_K: float = 300.0, mesh=None, attitude_max_deg: float = 0.0) -> LifetimeModel:
     """The LifetimeModel of one aligned body: `model` its DSMC-scaled panel drag (`Scaled(AeroPanel, factor)`,
     vleo.study.decay_lifetimes.decay_models), `inputs` a vleo.uncertainty.inputs.Inputs, `atm` the study free
-    stream (where the accommodation factor is taken)."""
+    stream (where the accommodation and attitude factors are taken). With the attitude input active, the
+    attitude factor covers [0, attitude_max_deg] (the samples' largest theta) on the panel model's mesh, or on
+    `mesh` (a trimesh or a mesh file) when the panel was rebuilt from its stored state without one."""
     panel = getattr(model, "base", model)
     if not callable(getattr(panel, "drag_N", None)):
         from vleo.errors import VleoInputError
@@ -182,10 +260,32 @@ def build_model(model, inputs, atm, alpha_t: float, g: float, start_km: float, s
     profiles = [(float(f), *frozen_profile(model, f, start_date, inclination_deg, reentry_km, top)) for f in f_nodes]
     fac = AccommodationFactor(panel, atm, (float(alpha_t), float(g)), inputs.surface_range("alpha_t", alpha_t),
                               wall_temperature_K, n_alpha)
-    return LifetimeModel(profiles, fac, float(horizon_d))
+    att = None
+    if "attitude_deg" in inputs.names and attitude_max_deg > 0.0:
+        att = AttitudeFactor(_aero_mesh(panel, mesh), atm, (float(alpha_t), float(g)), float(attitude_max_deg),
+                             wall_temperature_K, shading_samples=int(getattr(panel, "shading_samples", 1)))
+    return LifetimeModel(profiles, fac, float(horizon_d), attitude=att)
+
+
+def _aero_mesh(panel, mesh):
+    from vleo.aero.loads import AeroMesh
+
+    if getattr(panel, "aero_mesh", None) is not None:
+        return panel.aero_mesh
+    if mesh is None:
+        from vleo.errors import VleoInputError
+
+        raise VleoInputError("uncertainty.inputs.attitude_deg: the attitude factor needs the body's mesh, "
+                             "and the panel model was rebuilt without one")
+    if not hasattr(mesh, "faces"):
+        from vleo.geometry.mesh_io import load_mesh
+
+        mesh = load_mesh(mesh)
+    return AeroMesh.from_mesh(mesh)
 
 
 def nominal_values(alpha_t, g, mass_kg, start_km, f107: float = 140.0) -> dict:
     """The nominal inputs (moderate activity, unit density scale) as one sample."""
     return {"alpha_t": np.array([alpha_t]), "g": np.array([g]), "f107": np.array([f107]),
-            "density_scale": np.array([1.0]), "mass": np.array([mass_kg]), "start_km": np.array([start_km])}
+            "density_scale": np.array([1.0]), "mass": np.array([mass_kg]), "start_km": np.array([start_km]),
+            "attitude_deg": np.array([0.0])}
