@@ -225,9 +225,9 @@ def test_decay_lifetimes_every_body_and_scenario(workdir):
     assert "Spearman" in ranking and ranking.count("|") > 20
 
 
-def test_lifetime_uncertainty_tables_and_cost(workdir):
+def test_lifetime_uncertainty_tables(workdir):
     """Issue 40: a distribution per aligned body, anchored to the decay study at the nominal inputs, never inf;
-    Sobol indices for every active input; the step's extra cost within 30 s at the test settings."""
+    Sobol indices for every active input (the step's cost is measured by benchmarks/timing/bench_uncertainty.py)."""
     from vleo.study.decay_lifetimes import decay_cases
 
     cfg = _merged_config()
@@ -242,12 +242,14 @@ def test_lifetime_uncertainty_tables_and_cost(workdir):
     ref = df[(df["body"] == "reference") & (df["alpha_t"] == 0.95)].iloc[0]
     nominal = decay[(decay["body"] == "reference") & (decay["alpha_t"] == 0.95) & (decay["scenario"] == "moderate")]
     assert ref["anchor"] * ref["frozen_nominal_d"] == pytest.approx(nominal["lifetime_d"].iloc[0], rel=1e-6)
+    from vleo.uncertainty.inputs import from_config
+
+    active = from_config(cfg["lifetime"]["uncertainty"]["inputs"]).names  # the inputs with a non-zero spread
     sens = pd.read_csv(workdir / "results/tables/sensitivity.csv")
-    assert (sens.groupby(["body", "alpha_t"])["input"].count() == 6).all()
+    for _, rows in sens.groupby(["body", "alpha_t"]):
+        assert tuple(rows["input"]) == active
     for png in ("lifetime_distributions.png", "sobol_indices.png"):
         assert (workdir / "results/figures" / png).stat().st_size > 5000
-    bench = pd.read_csv(workdir / "results/benchmarks/lifetime_uncertainty.tsv", sep="\t")
-    assert bench["s"].iloc[0] < 30.0, bench
 
 
 def test_nothing_left_to_do_and_config_change_reruns_only_dependents(workdir, tmp_path):
