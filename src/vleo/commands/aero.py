@@ -146,12 +146,10 @@ def run(args) -> int:
                            sidecars={"--out": sidecars})
     with outputs:
         atm = free_stream(args)
-        from vleo.geometry.mesh_checks import check_size
-        from vleo.geometry.mesh_io import load_mesh
+        from vleo.geometry.mesh_io import read_command_mesh
 
         size_warnings: list = []
-        mesh = load_mesh(args.mesh, args.units, size_warnings)  # the checks and messages of `vleo dsmc`
-        check_size(mesh, f"mesh {args.mesh!r}", size_warnings)  # likely millimetres: warned as `vleo dsmc` warns
+        mesh = read_command_mesh(args.mesh, args.units, size_warnings)  # the checks and messages of `vleo dsmc`
         am = AeroMesh.from_mesh(mesh)
         check_shading_points(len(am.areas), args.shading_samples, args.shading)
         warnings = []

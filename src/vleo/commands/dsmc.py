@@ -145,8 +145,7 @@ def run(args) -> int:
     from vleo.dsmc.memory import check_memory
     from vleo.first_run import DSMC_ENTRY_POINTS, DSMC_LARGE_MESH_ENTRY_POINTS, notice_if_cold
     from vleo.geometry.intake import add_mesh_record
-    from vleo.geometry.mesh_checks import check_size
-    from vleo.geometry.mesh_io import load_mesh, read_dsmc_mesh
+    from vleo.geometry.mesh_io import read_command_mesh
     from vleo.physics.atmosphere import Atmosphere
 
     check_options(args)
@@ -166,11 +165,7 @@ def run(args) -> int:
             except VleoInputError as exc:
                 raise VleoInputError(f"--species: {exc}") from None
         field = _field_spec(args) if args.field_out else None
-        if args.units == "m":
-            mesh = read_dsmc_mesh(args.mesh)  # a binary STL without trimesh (the same arrays as trimesh's reader)
-        else:
-            mesh = load_mesh(args.mesh, args.units, warnings)
-        check_size(mesh, f"mesh {args.mesh!r}", warnings)
+        mesh = read_command_mesh(args.mesh, args.units, warnings, dsmc=True)  # metres: without trimesh
         check_memory(len(mesh.faces), f"mesh {args.mesh!r}")
         progress = sys.stderr.isatty() and not args.no_progress
         large = len(mesh.faces) >= SORTED_FIRST_MIN_TRIANGLES  # the large meshes' road: four kernels more

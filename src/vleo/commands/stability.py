@@ -77,12 +77,10 @@ def run(args) -> int:
         notice_if_cold("stability", "the panel model's kernel", AERO_ENTRY_POINTS, "a few seconds")
         from vleo.aero import AeroMesh
         from vleo.aero.stability import resolve_cg, stability
-        from vleo.geometry.mesh_checks import check_size
-        from vleo.geometry.mesh_io import load_mesh
+        from vleo.geometry.mesh_io import read_command_mesh
 
         size_warnings: list = []
-        mesh = load_mesh(args.mesh, args.units, size_warnings)  # the checks and messages of `vleo dsmc`
-        check_size(mesh, f"mesh {args.mesh!r}", size_warnings)  # likely millimetres: warned as `vleo dsmc` warns
+        mesh = read_command_mesh(args.mesh, args.units, size_warnings)  # the checks and messages of `vleo dsmc`
         am = AeroMesh.from_mesh(mesh)
         import warnings as _w
 

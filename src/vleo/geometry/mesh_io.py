@@ -77,6 +77,17 @@ def read_dsmc_mesh(path):
     return mesh
 
 
+def read_command_mesh(path, units: str = "m", warnings: list | None = None, dsmc: bool = False):
+    """A command's mesh: read in `units` (`load_mesh`; with `dsmc` and metres, `read_dsmc_mesh`'s trimesh-free
+    reader), then its size checked as every command checks it (`check_size`: a likely-millimetre file warned on
+    stderr and in `warnings`)."""
+    from vleo.geometry.mesh_checks import check_size
+
+    mesh = read_dsmc_mesh(path) if dsmc and units == "m" else load_mesh(path, units, warnings)
+    check_size(mesh, f"mesh {str(path)!r}", warnings)
+    return mesh
+
+
 def as_trimesh(mesh) -> trimesh.Trimesh:
     """A trimesh.Trimesh of a Trimesh, a ClosedMesh, a path or (vertices, faces)."""
     import trimesh

@@ -8,12 +8,17 @@ from pathlib import Path
 import numpy as np
 
 
-def _save(fig, path):
+def _finish(fig, ax, path, title):
+    """Title, layout and, when `path` is given, the PNG written atomically; the figure back."""
     from vleo.io import atomic_path
 
+    if title:
+        ax.set_title(title, fontsize=10)
+    fig.tight_layout()
     if path is not None:
         with atomic_path(Path(path)) as tmp:
             fig.savefig(tmp, format="png")
+    return fig
 
 
 def plot_lifetime_distributions(curves: dict, horizon_d: float, path=None, title: str | None = None):
@@ -39,11 +44,7 @@ def plot_lifetime_distributions(curves: dict, horizon_d: float, path=None, title
     ax.set_xlabel("lifetime (days); whiskers P5-P95, dashed: horizon")
     ax.tick_params(axis="y", labelsize=7)
     ax.grid(True, axis="x", alpha=0.3)
-    if title:
-        ax.set_title(title, fontsize=10)
-    fig.tight_layout()
-    _save(fig, path)
-    return fig
+    return _finish(fig, ax, path, title)
 
 
 def plot_sobol(sens, path=None, title: str | None = None):
@@ -72,8 +73,4 @@ def plot_sobol(sens, path=None, title: str | None = None):
     ax.set_ylim(0.0, 1.05)
     ax.legend(fontsize=7, ncol=min(len(inputs), 6), loc="lower center", bbox_to_anchor=(0.5, 1.0), frameon=False)
     ax.grid(True, axis="y", alpha=0.3)
-    if title:
-        ax.set_title(title, fontsize=10)
-    fig.tight_layout()
-    _save(fig, path)
-    return fig
+    return _finish(fig, ax, path, title)
